@@ -1,0 +1,51 @@
+# SIV — Scientific Illustrator for Volumes.
+cmake_minimum_required(VERSION 3.25)
+project(siv VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SIV_WERROR "Treat compiler warnings as errors" OFF)
+option(SIV_BUILD_TESTS "Build the test suite" ON)
+option(SIV_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
+option(SIV_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+include(cmake/SivWarnings.cmake)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(TIFF REQUIRED)
+find_package(CLI11 2 REQUIRED)
+
+# Where the sample data and shared resources live (share/ of the source tree).
+set(SIV_SHARE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/share")
+
+add_subdirectory(src)
+add_subdirectory(render)
+add_subdirectory(cli)
+
+if(SIV_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  add_subdirectory(tests)
+endif()
+if(SIV_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: bench/ is not built")
+  endif()
+endif()
+if(SIV_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,9 @@
+# siv: the command line, the thinnest layer over siv_core (and later render/).
+add_executable(siv
+  main.cpp
+  commands.cpp
+  progress.cpp
+)
+target_include_directories(siv PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(siv PRIVATE siv_core siv_warnings CLI11::CLI11)
+target_compile_definitions(siv PRIVATE SIV_VERSION="${PROJECT_VERSION}" SIV_DEFAULT_VOLUME="${SIV_SHARE_DIR}/sample/cranium.nrrd")

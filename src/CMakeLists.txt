@@ -1,0 +1,25 @@
+# siv_core: the SIV library. No Cairo, no OpenGL, no GLFW (STYLE.md habit 6; tests/core/dependency_test checks).
+add_library(siv_core STATIC
+  core/array3.cpp
+  core/byte_order.cpp
+  core/error.cpp
+  core/scalar_type.cpp
+  io/compression.cpp
+  io/file_io.cpp
+  io/read_options.cpp
+  io/text_fields.cpp
+  io/nrrd_header.cpp
+  io/nrrd_read.cpp
+  io/nrrd_write.cpp
+  io/raw.cpp
+  io/nifti.cpp
+  io/metaimage.cpp
+  io/slice_sequence.cpp
+  io/volume_io.cpp
+  phantom/phantoms.cpp
+  volume/volume.cpp
+)
+target_include_directories(siv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(siv_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE siv_warnings ZLIB::ZLIB BZip2::BZip2 PNG::PNG TIFF::TIFF)

@@ -1,0 +1,35 @@
+// Whole-file reading and atomic writing: output goes to a temporary file beside the target and is renamed
+// into place only when complete, so a failure never leaves half a file (STYLE.md habit 9).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace siv {
+
+// Reads the whole file. Throws IoError if it cannot be opened or read.
+std::vector<std::byte> read_file(const std::filesystem::path& path);
+
+// Reads the whole file as text (bytes unchanged).
+std::string read_text_file(const std::filesystem::path& path);
+
+// Writes `bytes` to `path` through a temporary file in the same folder and a rename.
+// Throws IoError on any failure, leaving neither the temporary nor a partial `path` behind.
+void write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes);
+
+// Several files that must appear together (a header and its data file): all are written to temporaries,
+// then renamed; on failure none of them is left behind.
+struct PendingFile {
+  std::filesystem::path path;
+  std::vector<std::byte> bytes;
+};
+void write_files_atomic(std::span<const PendingFile> files);
+
+// Appends a string's bytes to a byte buffer.
+void append_text(std::vector<std::byte>& out, const std::string& text);
+
+}  // namespace siv

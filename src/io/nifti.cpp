@@ -1,0 +1,2 @@
+// placeholder while being written
+#include "io/nifti.h"

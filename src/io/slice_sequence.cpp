@@ -1,0 +1,2 @@
+// placeholder while being written
+#include "io/slice_sequence.h"

@@ -1,0 +1,30 @@
+# The test suite: one Catch2 executable, sources mirroring src/ (STYLE.md habit 11).
+add_executable(siv_tests
+  core/array3_test.cpp
+  core/rng_test.cpp
+  core/dependency_test.cpp
+  io/compression_test.cpp
+  io/file_io_test.cpp
+  io/nrrd_test.cpp
+  io/nrrd_bad_input_test.cpp
+  io/raw_test.cpp
+  io/nifti_test.cpp
+  io/metaimage_test.cpp
+  io/slice_sequence_test.cpp
+  io/volume_io_test.cpp
+  io/sample_ct_test.cpp
+  phantom/phantoms_test.cpp
+  volume/volume_test.cpp
+  support/test_paths.cpp
+)
+target_include_directories(siv_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(siv_tests PRIVATE siv_core siv_warnings Catch2::Catch2WithMain PNG::PNG TIFF::TIFF ZLIB::ZLIB)
+target_compile_definitions(siv_tests PRIVATE
+  SIV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SIV_SAMPLE_CT="${SIV_SHARE_DIR}/sample/cranium.nrrd"
+  SIV_BINARY="$<TARGET_FILE:siv>")
+add_dependencies(siv_tests siv)
+catch_discover_tests(siv_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The command line, end to end (exit codes, messages, no partial output).
+add_test(NAME cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:siv> ${SIV_SHARE_DIR}/sample/cranium.nrrd)
