@@ -14,6 +14,12 @@ option(SIV_WERROR "Treat compiler warnings as errors" OFF)
 option(SIV_BUILD_TESTS "Build the test suite" ON)
 option(SIV_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
 option(SIV_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(SIV_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(SIV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/SivWarnings.cmake)
 

@@ -1,8 +1,9 @@
 # siv: the command line, the thinnest layer over siv_core (and later render/).
 add_executable(siv
   main.cpp
-  commands.cpp
-  progress.cpp
+  info_command.cpp
+  convert_command.cpp
+  volume_options.cpp
 )
 target_include_directories(siv PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(siv PRIVATE siv_core siv_warnings CLI11::CLI11)

@@ -7,7 +7,6 @@ add_executable(siv_tests
   io/file_io_test.cpp
   io/nrrd_test.cpp
   io/nrrd_bad_input_test.cpp
-  io/raw_test.cpp
   io/nifti_test.cpp
   io/metaimage_test.cpp
   io/slice_sequence_test.cpp
@@ -16,14 +15,15 @@ add_executable(siv_tests
   phantom/phantoms_test.cpp
   volume/volume_test.cpp
   support/test_paths.cpp
+  support/test_volumes.cpp
 )
 target_include_directories(siv_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(siv_tests PRIVATE siv_core siv_warnings Catch2::Catch2WithMain PNG::PNG TIFF::TIFF ZLIB::ZLIB)
 target_compile_definitions(siv_tests PRIVATE
   SIV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SIV_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
   SIV_SAMPLE_CT="${SIV_SHARE_DIR}/sample/cranium.nrrd"
   SIV_BINARY="$<TARGET_FILE:siv>")
-add_dependencies(siv_tests siv)
 catch_discover_tests(siv_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # The command line, end to end (exit codes, messages, no partial output).

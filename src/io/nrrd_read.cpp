@@ -1,1 +1,245 @@
-// placeholder while being written
+// Reading NRRD volumes: locating and decoding the samples (raw, gzip, bzip2, ascii, hex; line and byte
+// skip; attached, detached, LIST and pattern data files) and turning the header into SIV's geometry.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "core/error.h"
+#include "io/file_io.h"
+#include "io/nrrd.h"
+#include "io/nrrd_header.h"
+#include "io/text_fields.h"
+
+namespace siv {
+namespace {
+
+// Total bytes of all samples, refused before allocation when over the limit.
+std::uint64_t checked_sample_bytes(const NrrdHeader& h, const ReadOptions& options, const std::filesystem::path& file) {
+  std::uint64_t bytes = scalar_size(h.type);
+  for (const std::int64_t s : h.sizes)
+    if (__builtin_mul_overflow(bytes, static_cast<std::uint64_t>(s), &bytes))
+      throw ResourceError(file, "sizes", "the sizes multiply to more than 2^64 bytes");
+  if (bytes > options.max_volume_bytes)
+    throw ResourceError(file, "sizes",
+                        "the samples would need " + std::to_string(bytes) + " bytes, more than the limit of " +
+                            std::to_string(options.max_volume_bytes) +
+                            " (raise it with --max-memory or SIV_MAX_VOLUME_BYTES)");
+  return bytes;
+}
+
+std::span<const std::byte> skip_lines(std::span<const std::byte> data, std::int64_t lines, const std::filesystem::path& file) {
+  for (std::int64_t i = 0; i < lines; ++i) {
+    const auto* nl = static_cast<const std::byte*>(std::memchr(data.data(), '\n', data.size()));
+    if (!nl) throw InputError(file, "line skip", "the data end after " + std::to_string(i) + " of " + std::to_string(lines) + " lines to skip");
+    data = data.subspan(static_cast<std::size_t>(nl - data.data()) + 1);
+  }
+  return data;
+}
+
+template <class T>
+void parse_ascii_samples(std::string_view text, std::size_t count, std::vector<std::byte>& out,
+                         const std::filesystem::path& file) {
+  out.resize(count * sizeof(T));
+  std::size_t n = 0, i = 0;
+  while (true) {
+    while (i < text.size() && (std::isspace(static_cast<unsigned char>(text[i])) || text[i] == ',')) ++i;
+    if (i >= text.size()) break;
+    if (n == count) throw InputError(file, "encoding", "ascii data hold more than the " + std::to_string(count) + " values the sizes declare");
+    const char* b = text.data() + i;
+    const char* e = text.data() + text.size();
+    T v{};
+    std::from_chars_result r;
+    if constexpr (std::is_floating_point_v<T>) {
+      r = std::from_chars(b, e, v);
+    } else {
+      if (*b == '+') ++b;
+      r = std::from_chars(b, e, v);
+    }
+    if (r.ec == std::errc::result_out_of_range)
+      throw InputError(file, "encoding", "ascii value " + std::to_string(n) + " does not fit the type");
+    if (r.ec != std::errc() || (r.ptr < e && !std::isspace(static_cast<unsigned char>(*r.ptr)) && *r.ptr != ','))
+      throw InputError(file, "encoding", "ascii value " + std::to_string(n) + " is not a number of the declared type");
+    std::memcpy(out.data() + n * sizeof(T), &v, sizeof(T));
+    ++n;
+    i = static_cast<std::size_t>(r.ptr - text.data());
+  }
+  if (n != count)
+    throw InputError(file, "encoding", "ascii data hold " + std::to_string(n) + " values, the sizes declare " + std::to_string(count));
+}
+
+std::vector<std::byte> parse_ascii(std::span<const std::byte> data, ScalarType type, std::size_t count,
+                                   const std::filesystem::path& file) {
+  const std::string_view text(reinterpret_cast<const char*>(data.data()), data.size());
+  std::vector<std::byte> out;
+  switch (type) {
+    case ScalarType::U8: parse_ascii_samples<std::uint8_t>(text, count, out, file); break;
+    case ScalarType::I8: parse_ascii_samples<std::int8_t>(text, count, out, file); break;
+    case ScalarType::U16: parse_ascii_samples<std::uint16_t>(text, count, out, file); break;
+    case ScalarType::I16: parse_ascii_samples<std::int16_t>(text, count, out, file); break;
+    case ScalarType::U32: parse_ascii_samples<std::uint32_t>(text, count, out, file); break;
+    case ScalarType::I32: parse_ascii_samples<std::int32_t>(text, count, out, file); break;
+    case ScalarType::F32: parse_ascii_samples<float>(text, count, out, file); break;
+    case ScalarType::F64: parse_ascii_samples<double>(text, count, out, file); break;
+  }
+  return out;
+}
+
+std::vector<std::byte> parse_hex(std::span<const std::byte> data, std::size_t bytes, const std::filesystem::path& file) {
+  std::vector<std::byte> out;
+  out.reserve(bytes);
+  int high = -1;
+  for (const std::byte b : data) {
+    const char c = static_cast<char>(b);
+    if (std::isspace(static_cast<unsigned char>(c))) continue;
+    int v;
+    if (c >= '0' && c <= '9') v = c - '0';
+    else if (c >= 'a' && c <= 'f') v = c - 'a' + 10;
+    else if (c >= 'A' && c <= 'F') v = c - 'A' + 10;
+    else throw InputError(file, "encoding", "hex data hold a character that is not a hex digit");
+    if (high < 0) {
+      high = v;
+      continue;
+    }
+    if (out.size() == bytes) throw InputError(file, "encoding", "hex data hold more than the " + std::to_string(bytes) + " bytes the sizes declare");
+    out.push_back(static_cast<std::byte>(high * 16 + v));
+    high = -1;
+  }
+  if (high >= 0 || out.size() != bytes)
+    throw InputError(file, "encoding", "hex data hold " + std::to_string(out.size()) + " bytes, the sizes declare " + std::to_string(bytes));
+  return out;
+}
+
+// Decodes one data source (the attached data or one data file) into exactly `bytes` bytes.
+std::vector<std::byte> decode_part(const NrrdHeader& h, std::span<const std::byte> data, std::uint64_t bytes,
+                                   const std::filesystem::path& file) {
+  data = skip_lines(data, h.line_skip, file);
+  if (h.encoding == NrrdEncoding::Raw) {
+    if (h.byte_skip == -1) {
+      if (data.size() < bytes)
+        throw InputError(file, "byte skip", "the file holds " + std::to_string(data.size()) + " data bytes, the header declares " + std::to_string(bytes));
+      data = data.subspan(data.size() - bytes);
+    } else {
+      const auto skip = static_cast<std::uint64_t>(h.byte_skip);
+      if (data.size() < skip) throw InputError(file, "byte skip", "the file ends before the bytes to skip");
+      data = data.subspan(static_cast<std::size_t>(skip));
+    }
+    if (data.size() != bytes)
+      throw InputError(file, "sizes",
+                       "raw data hold " + std::to_string(data.size()) + " bytes, the header declares " +
+                           std::to_string(bytes) + (data.size() < bytes ? " (truncated file?)" : ""));
+    return {data.begin(), data.end()};
+  }
+  if (h.encoding == NrrdEncoding::Gzip || h.encoding == NrrdEncoding::Bzip2) {
+    const auto skip = static_cast<std::uint64_t>(h.byte_skip);  // counted in the decompressed stream
+    const DataSource source{file, "encoding"};
+    auto out = h.encoding == NrrdEncoding::Gzip ? inflate_exact(data, skip + bytes, source)
+                                                : bunzip2_exact(data, skip + bytes, source);
+    if (skip) out.erase(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(skip));
+    return out;
+  }
+  const auto skip = static_cast<std::uint64_t>(h.byte_skip);
+  if (data.size() < skip) throw InputError(file, "byte skip", "the file ends before the bytes to skip");
+  data = data.subspan(static_cast<std::size_t>(skip));
+  if (h.encoding == NrrdEncoding::Hex) return parse_hex(data, static_cast<std::size_t>(bytes), file);
+  return parse_ascii(data, h.type, static_cast<std::size_t>(bytes / scalar_size(h.type)), file);
+}
+
+}  // namespace
+
+std::pair<std::vector<std::byte>, ByteOrder> read_nrrd_samples(const NrrdHeader& h, std::span<const std::byte> file_bytes,
+                                                               const std::filesystem::path& file,
+                                                               const ReadOptions& options) {
+  const std::uint64_t total = checked_sample_bytes(h, options, file);
+  const ByteOrder order = (h.encoding == NrrdEncoding::Ascii || !h.endian) ? kHostByteOrder : *h.endian;
+  if (h.data_files.empty()) {
+    if (h.data_offset > file_bytes.size()) throw InputError(file, "header", "the file ends inside the header");
+    return {decode_part(h, file_bytes.subspan(h.data_offset), total, file), order};
+  }
+
+  // Detached: each file holds an equal share of the samples.
+  const std::uint64_t n = h.data_files.size();
+  std::uint64_t per_file = total / n;
+  if (h.data_subdimension > 0) {
+    per_file = scalar_size(h.type);
+    for (int a = 0; a < h.data_subdimension; ++a) per_file *= static_cast<std::uint64_t>(h.sizes[static_cast<std::size_t>(a)]);
+  }
+  if (per_file * n != total)
+    throw InputError(file, "data file",
+                     std::to_string(n) + " data files cannot hold " + std::to_string(total) + " bytes in equal parts");
+  std::vector<std::byte> out;
+  out.reserve(static_cast<std::size_t>(total));
+  for (const auto& data_file : h.data_files) {
+    std::error_code ec;
+    if (!std::filesystem::exists(data_file, ec))
+      throw InputError(file, "data file", "the data file " + data_file.string() + " does not exist");
+    const auto bytes = read_file(data_file);
+    const auto part = decode_part(h, bytes, per_file, data_file);
+    out.insert(out.end(), part.begin(), part.end());
+  }
+  return {std::move(out), order};
+}
+
+Volume read_nrrd(const std::filesystem::path& path, const ReadOptions& options) {
+  const std::vector<std::byte> bytes = read_file(path);
+  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  const NrrdHeader h = parse_nrrd_header(text, path);
+
+  // Which axes are spatial: those with a space direction, or (without directions) all axes of size > 1
+  // when there are more than three. Non-spatial axes must have a single sample.
+  std::vector<int> spatial;
+  for (int a = 0; a < h.dimension; ++a) {
+    const bool has_dir = h.space_directions.empty() || h.space_directions[static_cast<std::size_t>(a)].has_value();
+    const bool domain = h.kinds.empty() || h.kinds[static_cast<std::size_t>(a)] == "domain" ||
+                        h.kinds[static_cast<std::size_t>(a)] == "space";
+    if (has_dir && (domain || h.dimension <= 3)) spatial.push_back(a);
+    else if (h.sizes[static_cast<std::size_t>(a)] != 1)
+      throw InputError(path, "sizes",
+                       "axis " + std::to_string(a) + " holds " + std::to_string(h.sizes[static_cast<std::size_t>(a)]) +
+                           " samples per voxel" + (h.kinds.empty() ? "" : " (kind " + h.kinds[static_cast<std::size_t>(a)] + ")") +
+                           "; SIV reads scalar volumes");
+  }
+  if (spatial.size() < 2 || spatial.size() > 3)
+    throw InputError(path, "dimension",
+                     "SIV reads 2D and 3D scalar volumes; this file has " + std::to_string(spatial.size()) + " spatial axes");
+  const auto sz = [&](std::size_t i) { return i < spatial.size() ? h.sizes[static_cast<std::size_t>(spatial[i])] : 1; };
+  const Size3 size{sz(0), sz(1), sz(2)};
+  checked_voxel_bytes(size, h.type, options, path, "sizes");
+
+  // Geometry in LPS: RAS and LAS spaces flip their first axes.
+  Eigen::Vector3d to_lps = Eigen::Vector3d::Ones();
+  if (h.space.rfind("right-anterior-superior", 0) == 0 || h.space == "ras" || h.space == "rast") to_lps = {-1, -1, 1};
+  if (h.space.rfind("left-anterior-superior", 0) == 0 || h.space == "las" || h.space == "last") to_lps = {1, -1, 1};
+  auto embed = [&](const Eigen::VectorXd& s) {
+    Eigen::Vector3d out = Eigen::Vector3d::Zero();
+    for (int c = 0; c < std::min<int>(3, static_cast<int>(s.size())); ++c) out[c] = s[c];
+    return Eigen::Vector3d(out.cwiseProduct(to_lps));
+  };
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Zero();
+  const char* geometry_field = "spacings";
+  if (!h.space_directions.empty()) {
+    geometry_field = "space directions";
+    for (std::size_t i = 0; i < spatial.size(); ++i)
+      axes.col(static_cast<int>(i)) = embed(*h.space_directions[static_cast<std::size_t>(spatial[i])]);
+  } else {
+    for (std::size_t i = 0; i < spatial.size(); ++i) {
+      const double s = h.spacings.empty() ? 1.0 : h.spacings[static_cast<std::size_t>(spatial[i])];
+      axes(static_cast<int>(i), static_cast<int>(i)) = std::isfinite(s) && s != 0 ? s : 1.0;
+    }
+  }
+  if (spatial.size() == 2) {  // a single slice: the third axis is the unit normal of the first two
+    const Eigen::Vector3d n = axes.col(0).cross(axes.col(1));
+    axes.col(2) = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
+  }
+  const Eigen::Vector3d origin = h.space_origin ? embed(*h.space_origin) : Eigen::Vector3d::Zero();
+  Volume v;
+  set_geometry_from_axes(v, axes, origin, path, geometry_field);  // header errors before reading the data
+  auto [samples, order] = read_nrrd_samples(h, bytes, path, options);
+  v.voxels = decode_voxels(samples, h.type, size, order, {path, "sizes"});
+  v.unit = h.sample_units;
+  v.source_path = path;
+  return v;
+}
+
+}  // namespace siv

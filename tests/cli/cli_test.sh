@@ -1,2 +1,103 @@
-#!/bin/bash
-exit 0
+#!/usr/bin/env bash
+# End-to-end tests of the `siv` command line: help, exit codes, messages, and no partial output.
+# Usage: cli_test.sh SIV_BINARY SAMPLE_CT
+set -u
+siv=$1
+ct=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+
+check() {  # check NAME CONDITION...: runs the condition, counts the result
+  local name=$1
+  shift
+  if "$@"; then
+    pass=$((pass + 1))
+  else
+    fail=$((fail + 1))
+    echo "FAILED: $name"
+    echo "  stdout: $(head -c 600 "$tmp/out")"
+    echo "  stderr: $(head -c 600 "$tmp/err")"
+  fi
+}
+run() { "$siv" "$@" >"$tmp/out" 2>"$tmp/err"; echo $? >"$tmp/rc"; }
+rc_is() { [ "$(cat "$tmp/rc")" = "$1" ]; }
+out_has() { grep -qF -- "$1" "$tmp/out"; }
+err_has() { grep -qF -- "$1" "$tmp/err"; }
+
+run --help
+check "help exits 0" rc_is 0
+check "help lists info" out_has "info"
+check "help lists convert" out_has "convert"
+run info --help
+check "info --help exits 0" rc_is 0
+check "info --help shows an example" out_has "Examples:"
+run --version
+check "version" out_has "siv 0."
+
+run info "$ct"
+check "info on the sample CT exits 0" rc_is 0
+check "info prints the size" out_has "256 x 256 x 108"
+check "info prints the type" out_has "int16"
+check "info prints the spacing" out_has "0.957031 0.957031 1.5 mm"
+check "info prints the unit" out_has "HU"
+check "info prints the range" out_has "-1024 .. 2986"
+check "info prints a histogram" out_has "histogram: 16 bins"
+
+run
+check "no command is bad usage (2)" rc_is 2
+run frobnicate
+check "unknown command is bad usage (2)" rc_is 2
+run info "$tmp/missing.nrrd"
+check "missing file exits 2" rc_is 2
+check "missing file is named" err_has "missing.nrrd"
+run info "$ct" --bins 0
+check "bad --bins exits 2" rc_is 2
+check "bad --bins names the option" err_has "--bins"
+run info "$ct" --max-memory 0.001
+check "over the memory limit exits 2" rc_is 2
+check "over the memory limit says how to raise it" err_has "--max-memory"
+
+head -c 4000 "$ct" >"$tmp/truncated.nrrd"
+run convert "$tmp/truncated.nrrd" "$tmp/from_truncated.nii.gz"
+check "truncated input exits 2" rc_is 2
+check "truncated input names the file" err_has "truncated.nrrd"
+check "truncated input leaves no output" test ! -e "$tmp/from_truncated.nii.gz"
+check "truncated input leaves no temporary" test -z "$(ls -A "$tmp" | grep -F .tmp-)"
+
+run convert "$ct" "$tmp/ct.nii.gz"
+check "convert to NIfTI exits 0" rc_is 0
+sum=$(md5sum <"$tmp/ct.nii.gz")
+run convert "$ct" "$tmp/ct.nii.gz"
+check "convert refuses to overwrite" rc_is 2
+check "the refusal says --force" err_has "--force"
+check "the existing file is untouched" test "$(md5sum <"$tmp/ct.nii.gz")" = "$sum"
+run convert "$ct" "$tmp/ct.nii.gz" --force
+check "convert --force overwrites" rc_is 0
+run convert "$ct" "$tmp/ct.xyz"
+check "unknown output format exits 2" rc_is 2
+check "unknown output format leaves nothing" test ! -e "$tmp/ct.xyz"
+
+run convert "$tmp/ct.nii.gz" "$tmp/back.nhdr" --encoding raw
+check "convert NIfTI to detached raw NRRD" rc_is 0
+check "the data file is beside the header" test -s "$tmp/back.raw"
+run info "$tmp/back.raw" --raw-size 256,256,108 --raw-type i16 --spacing 0.9570312,0.9570312,1.5
+check "raw input with a description" rc_is 0
+check "raw input has the CT's range" out_has "-1024 .. 2986"
+run info "$tmp/back.raw" --raw-size 256,256 --raw-type i16
+check "raw size with two numbers exits 2" rc_is 2
+check "raw size error names the option" err_has "--raw-size"
+run info "$tmp/back.raw" --raw-size 256,256,108 --raw-type q7
+check "unknown raw type exits 2" rc_is 2
+
+for fmt in nrrd mha mhd hdr; do
+  run convert "$tmp/back.nhdr" "$tmp/rt.$fmt"
+  check "convert to .$fmt" rc_is 0
+  run info "$tmp/rt.$fmt"
+  check "info on .$fmt shows the size" out_has "256 x 256 x 108"
+  check "info on .$fmt shows the range" out_has "-1024 .. 2986"
+done
+
+echo "cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -9,7 +9,7 @@ std::filesystem::path scratch_dir(const std::string& name) {
   std::string clean = name;
   for (char& c : clean)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-  const auto dir = std::filesystem::current_path() / "scratch" / clean;
+  const auto dir = std::filesystem::path(SIV_TEST_SCRATCH) / clean;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

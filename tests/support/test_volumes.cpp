@@ -1,0 +1,39 @@
+// Small volumes with distinctive values and non-trivial geometry for I/O round-trip tests.
+#include "support/test_volumes.h"
+
+#include <limits>
+
+namespace siv::test {
+
+Volume make_test_volume(ScalarType type, Size3 size) {
+  Volume v;
+  v.voxels = make_voxel_array(type, size);
+  std::visit(
+      [](auto& a) {
+        using T = typename std::decay_t<decltype(a.data())>::value_type;
+        auto d = a.data();
+        for (std::size_t i = 0; i < d.size(); ++i) {
+          if constexpr (std::is_floating_point_v<T>)
+            d[i] = static_cast<T>((static_cast<double>(i) - 7.25) * 1.3e2 / 3.0);
+          else
+            d[i] = static_cast<T>(static_cast<std::uint64_t>(i) * 2654435761u);  // spread over the range
+        }
+        if (d.size() >= 4) {
+          d[0] = std::numeric_limits<T>::lowest();
+          d[1] = std::numeric_limits<T>::max();
+          if constexpr (std::is_floating_point_v<T>) {
+            d[2] = std::numeric_limits<T>::quiet_NaN();
+            d[3] = std::numeric_limits<T>::denorm_min();
+            if (d.size() > 4) d[4] = -std::numeric_limits<T>::infinity();
+          }
+        }
+      },
+      v.voxels);
+  v.spacing_mm = {0.5, 0.75, 2.5};
+  v.direction = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  v.origin_mm = {-12.5, 3.25, 100.0};
+  v.unit = "HU";
+  return v;
+}
+
+}  // namespace siv::test
