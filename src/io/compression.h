@@ -16,6 +16,13 @@ struct DataSource {
   std::string field;  // e.g. "encoding" or "ElementDataFile"
 };
 
+enum class Compression { Zlib, Bzip2 };  // Zlib: gzip or zlib streams, told apart by their header
+
+// Decompresses `compressed`, drops its first `skip` bytes and fills `out` exactly. Throws InputError
+// naming `source` if the data are corrupt, end early, or hold more than skip + out.size() bytes.
+void decompress_into(std::span<const std::byte> compressed, Compression compression, std::uint64_t skip,
+                     std::span<std::byte> out, const DataSource& source);
+
 // Inflates a gzip or zlib stream (detected from its header; concatenated gzip members are joined).
 // Produces exactly `expected_size` bytes: throws InputError naming `source` if the stream is corrupt,
 // ends early, or holds more data than expected.

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <atomic>
 #include <memory>
 
 #include "core/error.h"
@@ -51,7 +52,7 @@ Buffer read_all(const std::filesystem::path& path) {
 
 std::filesystem::path temporary_beside(const std::filesystem::path& path) {
   // Unique per process and call; the name starts with '.' so an interrupted write stays out of sight.
-  static std::uint64_t counter = 0;
+  static std::atomic<std::uint64_t> counter = 0;
   const std::uint64_t tag = mix64(static_cast<std::uint64_t>(::getpid()) * 1000003u + ++counter);
   char suffix[32];
   std::snprintf(suffix, sizeof suffix, ".tmp-%08llx", static_cast<unsigned long long>(tag & 0xffffffffu));
@@ -85,25 +86,50 @@ void write_file_atomic(const std::filesystem::path& path, std::span<const std::b
 }
 
 void write_files_atomic(std::span<const PendingFile> files) {
-  std::vector<std::filesystem::path> temps;
-  auto discard = [&temps] {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> temps, backups(files.size());
+  std::size_t renamed = 0;
+  auto discard = [&] {
     std::error_code ec;
-    for (const auto& t : temps) std::filesystem::remove(t, ec);
+    // Undo the renames already done: restore what was there before, or remove what was new.
+    for (std::size_t i = 0; i < renamed; ++i) {
+      if (!backups[i].empty())
+        fs::rename(backups[i], files[i].path, ec);
+      else
+        fs::remove(files[i].path, ec);
+    }
+    for (std::size_t i = renamed; i < backups.size(); ++i)
+      if (!backups[i].empty()) fs::remove(backups[i], ec);
+    for (const auto& t : temps) fs::remove(t, ec);
   };
   try {
     for (const PendingFile& f : files) {
+      std::error_code ec;
+      if (fs::is_directory(f.path, ec)) throw IoError(f.path, "is a folder; cannot write a file there");
       temps.push_back(temporary_beside(f.path));
       write_temporary(temps.back(), f.path, f.bytes);
     }
+    // Keep a hard link to every file about to be replaced, so a failure part-way can restore it.
     for (std::size_t i = 0; i < files.size(); ++i) {
       std::error_code ec;
-      std::filesystem::rename(temps[i], files[i].path, ec);
-      if (ec) throw IoError(files[i].path, "cannot rename the finished file into place: " + ec.message());
+      if (!fs::exists(files[i].path, ec)) continue;
+      backups[i] = temporary_beside(files[i].path);
+      fs::create_hard_link(files[i].path, backups[i], ec);
+      if (ec) fs::copy_file(files[i].path, backups[i], ec);
+      if (ec) throw IoError(files[i].path, "cannot keep a backup while replacing it: " + ec.message());
+    }
+    for (; renamed < files.size(); ++renamed) {
+      std::error_code ec;
+      fs::rename(temps[renamed], files[renamed].path, ec);
+      if (ec) throw IoError(files[renamed].path, "cannot rename the finished file into place: " + ec.message());
     }
   } catch (...) {
     discard();
     throw;
   }
+  std::error_code ec;
+  for (const auto& b : backups)
+    if (!b.empty()) fs::remove(b, ec);
 }
 
 void append_text(std::vector<std::byte>& out, const std::string& text) {

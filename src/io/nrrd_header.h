@@ -47,12 +47,11 @@ NrrdHeader parse_nrrd_header(std::string_view text, const std::filesystem::path&
 // NRRD's name of a scalar type ("uchar", "short", "float", ...).
 std::string_view nrrd_type_name(ScalarType type);
 
-// Reads the sample bytes the header describes (decoded, still in the file's byte order for raw/gzip/bzip2;
-// ascii and hex are returned in host order). `file_bytes` is the content of the header's file.
-// Checks the byte count exactly. Returns bytes and the order they are in.
-std::pair<std::vector<std::byte>, ByteOrder> read_nrrd_samples(const NrrdHeader& header,
-                                                               std::span<const std::byte> file_bytes,
-                                                               const std::filesystem::path& file,
-                                                               const ReadOptions& options);
+// Decodes the samples the header describes into `out` (exactly the bytes of all samples), from
+// `file_bytes` (the content of the header's file) or the detached data files. Returns the byte order the
+// samples are in (host order for ascii). Checks every byte count exactly; throws InputError naming the
+// file and field, ResourceError over options.max_volume_bytes.
+ByteOrder read_nrrd_samples(const NrrdHeader& header, std::span<const std::byte> file_bytes,
+                            const std::filesystem::path& file, const ReadOptions& options, std::span<std::byte> out);
 
 }  // namespace siv

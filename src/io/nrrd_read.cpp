@@ -39,9 +39,8 @@ std::span<const std::byte> skip_lines(std::span<const std::byte> data, std::int6
 }
 
 template <class T>
-void parse_ascii_samples(std::string_view text, std::size_t count, std::vector<std::byte>& out,
-                         const std::filesystem::path& file) {
-  out.resize(count * sizeof(T));
+void parse_ascii_samples(std::string_view text, std::span<std::byte> out, const std::filesystem::path& file) {
+  const std::size_t count = out.size() / sizeof(T);
   std::size_t n = 0, i = 0;
   while (true) {
     while (i < text.size() && (std::isspace(static_cast<unsigned char>(text[i])) || text[i] == ',')) ++i;
@@ -69,26 +68,23 @@ void parse_ascii_samples(std::string_view text, std::size_t count, std::vector<s
     throw InputError(file, "encoding", "ascii data hold " + std::to_string(n) + " values, the sizes declare " + std::to_string(count));
 }
 
-std::vector<std::byte> parse_ascii(std::span<const std::byte> data, ScalarType type, std::size_t count,
-                                   const std::filesystem::path& file) {
+void parse_ascii(std::span<const std::byte> data, ScalarType type, std::span<std::byte> out,
+                 const std::filesystem::path& file) {
   const std::string_view text(reinterpret_cast<const char*>(data.data()), data.size());
-  std::vector<std::byte> out;
   switch (type) {
-    case ScalarType::U8: parse_ascii_samples<std::uint8_t>(text, count, out, file); break;
-    case ScalarType::I8: parse_ascii_samples<std::int8_t>(text, count, out, file); break;
-    case ScalarType::U16: parse_ascii_samples<std::uint16_t>(text, count, out, file); break;
-    case ScalarType::I16: parse_ascii_samples<std::int16_t>(text, count, out, file); break;
-    case ScalarType::U32: parse_ascii_samples<std::uint32_t>(text, count, out, file); break;
-    case ScalarType::I32: parse_ascii_samples<std::int32_t>(text, count, out, file); break;
-    case ScalarType::F32: parse_ascii_samples<float>(text, count, out, file); break;
-    case ScalarType::F64: parse_ascii_samples<double>(text, count, out, file); break;
+    case ScalarType::U8: return parse_ascii_samples<std::uint8_t>(text, out, file);
+    case ScalarType::I8: return parse_ascii_samples<std::int8_t>(text, out, file);
+    case ScalarType::U16: return parse_ascii_samples<std::uint16_t>(text, out, file);
+    case ScalarType::I16: return parse_ascii_samples<std::int16_t>(text, out, file);
+    case ScalarType::U32: return parse_ascii_samples<std::uint32_t>(text, out, file);
+    case ScalarType::I32: return parse_ascii_samples<std::int32_t>(text, out, file);
+    case ScalarType::F32: return parse_ascii_samples<float>(text, out, file);
+    case ScalarType::F64: return parse_ascii_samples<double>(text, out, file);
   }
-  return out;
 }
 
-std::vector<std::byte> parse_hex(std::span<const std::byte> data, std::size_t bytes, const std::filesystem::path& file) {
-  std::vector<std::byte> out;
-  out.reserve(bytes);
+void parse_hex(std::span<const std::byte> data, std::span<std::byte> out, const std::filesystem::path& file) {
+  std::size_t n = 0;
   int high = -1;
   for (const std::byte b : data) {
     const char c = static_cast<char>(b);
@@ -102,60 +98,54 @@ std::vector<std::byte> parse_hex(std::span<const std::byte> data, std::size_t by
       high = v;
       continue;
     }
-    if (out.size() == bytes) throw InputError(file, "encoding", "hex data hold more than the " + std::to_string(bytes) + " bytes the sizes declare");
-    out.push_back(static_cast<std::byte>(high * 16 + v));
+    if (n == out.size()) throw InputError(file, "encoding", "hex data hold more than the " + std::to_string(out.size()) + " bytes the sizes declare");
+    out[n++] = static_cast<std::byte>(high * 16 + v);
     high = -1;
   }
-  if (high >= 0 || out.size() != bytes)
-    throw InputError(file, "encoding", "hex data hold " + std::to_string(out.size()) + " bytes, the sizes declare " + std::to_string(bytes));
-  return out;
+  if (high >= 0 || n != out.size())
+    throw InputError(file, "encoding", "hex data hold " + std::to_string(n) + " bytes, the sizes declare " + std::to_string(out.size()));
 }
 
-// Decodes one data source (the attached data or one data file) into exactly `bytes` bytes.
-std::vector<std::byte> decode_part(const NrrdHeader& h, std::span<const std::byte> data, std::uint64_t bytes,
-                                   const std::filesystem::path& file) {
+// Decodes one data source (the attached data or one data file) into `out`, filling it exactly.
+void decode_part(const NrrdHeader& h, std::span<const std::byte> data, std::span<std::byte> out,
+                 const std::filesystem::path& file) {
   data = skip_lines(data, h.line_skip, file);
-  if (h.encoding == NrrdEncoding::Raw) {
-    if (h.byte_skip == -1) {
-      if (data.size() < bytes)
-        throw InputError(file, "byte skip", "the file holds " + std::to_string(data.size()) + " data bytes, the header declares " + std::to_string(bytes));
-      data = data.subspan(data.size() - bytes);
-    } else {
-      const auto skip = static_cast<std::uint64_t>(h.byte_skip);
-      if (data.size() < skip) throw InputError(file, "byte skip", "the file ends before the bytes to skip");
-      data = data.subspan(static_cast<std::size_t>(skip));
-    }
-    if (data.size() != bytes)
-      throw InputError(file, "sizes",
-                       "raw data hold " + std::to_string(data.size()) + " bytes, the header declares " +
-                           std::to_string(bytes) + (data.size() < bytes ? " (truncated file?)" : ""));
-    return {data.begin(), data.end()};
-  }
+  const std::uint64_t bytes = out.size();
   if (h.encoding == NrrdEncoding::Gzip || h.encoding == NrrdEncoding::Bzip2) {
-    const auto skip = static_cast<std::uint64_t>(h.byte_skip);  // counted in the decompressed stream
-    const DataSource source{file, "encoding"};
-    auto out = h.encoding == NrrdEncoding::Gzip ? inflate_exact(data, skip + bytes, source)
-                                                : bunzip2_exact(data, skip + bytes, source);
-    if (skip) out.erase(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(skip));
-    return out;
+    // byte skip counts in the decompressed stream
+    decompress_into(data, h.encoding == NrrdEncoding::Gzip ? Compression::Zlib : Compression::Bzip2,
+                    static_cast<std::uint64_t>(h.byte_skip), out, {file, "encoding"});
+    return;
   }
-  const auto skip = static_cast<std::uint64_t>(h.byte_skip);
-  if (data.size() < skip) throw InputError(file, "byte skip", "the file ends before the bytes to skip");
-  data = data.subspan(static_cast<std::size_t>(skip));
-  if (h.encoding == NrrdEncoding::Hex) return parse_hex(data, static_cast<std::size_t>(bytes), file);
-  return parse_ascii(data, h.type, static_cast<std::size_t>(bytes / scalar_size(h.type)), file);
+  if (h.byte_skip == -1) {
+    if (data.size() < bytes)
+      throw InputError(file, "byte skip", "the file holds " + std::to_string(data.size()) + " data bytes, the header declares " + std::to_string(bytes));
+    data = data.subspan(data.size() - bytes);
+  } else {
+    const auto skip = static_cast<std::uint64_t>(h.byte_skip);
+    if (data.size() < skip) throw InputError(file, "byte skip", "the file ends before the bytes to skip");
+    data = data.subspan(static_cast<std::size_t>(skip));
+  }
+  if (h.encoding == NrrdEncoding::Hex) return parse_hex(data, out, file);
+  if (h.encoding == NrrdEncoding::Ascii) return parse_ascii(data, h.type, out, file);
+  if (data.size() != bytes)
+    throw InputError(file, "sizes",
+                     "raw data hold " + std::to_string(data.size()) + " bytes, the header declares " +
+                         std::to_string(bytes) + (data.size() < bytes ? " (truncated file?)" : ""));
+  if (bytes) std::memcpy(out.data(), data.data(), bytes);
 }
 
 }  // namespace
 
-std::pair<std::vector<std::byte>, ByteOrder> read_nrrd_samples(const NrrdHeader& h, std::span<const std::byte> file_bytes,
-                                                               const std::filesystem::path& file,
-                                                               const ReadOptions& options) {
+ByteOrder read_nrrd_samples(const NrrdHeader& h, std::span<const std::byte> file_bytes, const std::filesystem::path& file,
+                            const ReadOptions& options, std::span<std::byte> out) {
   const std::uint64_t total = checked_sample_bytes(h, options, file);
+  if (out.size() != total) throw Error("read_nrrd_samples: the output holds " + std::to_string(out.size()) + " bytes, not " + std::to_string(total));
   const ByteOrder order = (h.encoding == NrrdEncoding::Ascii || !h.endian) ? kHostByteOrder : *h.endian;
   if (h.data_files.empty()) {
     if (h.data_offset > file_bytes.size()) throw InputError(file, "header", "the file ends inside the header");
-    return {decode_part(h, file_bytes.subspan(h.data_offset), total, file), order};
+    decode_part(h, file_bytes.subspan(h.data_offset), out, file);
+    return order;
   }
 
   // Detached: each file holds an equal share of the samples.
@@ -168,17 +158,14 @@ std::pair<std::vector<std::byte>, ByteOrder> read_nrrd_samples(const NrrdHeader&
   if (per_file * n != total)
     throw InputError(file, "data file",
                      std::to_string(n) + " data files cannot hold " + std::to_string(total) + " bytes in equal parts");
-  std::vector<std::byte> out;
-  out.reserve(static_cast<std::size_t>(total));
-  for (const auto& data_file : h.data_files) {
+  for (std::size_t i = 0; i < h.data_files.size(); ++i) {
+    const auto& data_file = h.data_files[i];
     std::error_code ec;
     if (!std::filesystem::exists(data_file, ec))
       throw InputError(file, "data file", "the data file " + data_file.string() + " does not exist");
-    const auto bytes = read_file(data_file);
-    const auto part = decode_part(h, bytes, per_file, data_file);
-    out.insert(out.end(), part.begin(), part.end());
+    decode_part(h, read_file(data_file), out.subspan(i * per_file, per_file), data_file);
   }
-  return {std::move(out), order};
+  return order;
 }
 
 Volume read_nrrd(const std::filesystem::path& path, const ReadOptions& options) {
@@ -235,8 +222,9 @@ Volume read_nrrd(const std::filesystem::path& path, const ReadOptions& options) 
   const Eigen::Vector3d origin = h.space_origin ? embed(*h.space_origin) : Eigen::Vector3d::Zero();
   Volume v;
   set_geometry_from_axes(v, axes, origin, path, geometry_field);  // header errors before reading the data
-  auto [samples, order] = read_nrrd_samples(h, bytes, path, options);
-  v.voxels = decode_voxels(samples, h.type, size, order, {path, "sizes"});
+  v.voxels = make_voxel_array(h.type, size);
+  const auto out = voxel_bytes(v);
+  if (read_nrrd_samples(h, bytes, path, options, out) != kHostByteOrder) swap_bytes_inplace(out, scalar_size(h.type));
   v.unit = h.sample_units;
   v.source_path = path;
   return v;

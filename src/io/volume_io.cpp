@@ -11,9 +11,6 @@
 
 namespace siv {
 
-// Declared in io/slice_sequence.h (repeated here while that header is being extended).
-void write_slice_sequence(const Volume& volume, const std::filesystem::path& pattern);
-
 namespace {
 
 bool ends_with(const std::string& s, std::string_view suffix) {

@@ -39,14 +39,18 @@ void set_geometry_from_axes(Volume& volume, const Eigen::Matrix3d& axes_mm, cons
                             const std::filesystem::path& file, const std::string& field) {
   if (!axes_mm.allFinite()) throw InputError(file, field, "axis vectors must be finite numbers");
   if (!origin_mm.allFinite()) throw InputError(file, field, "origin must be finite numbers");
+  Eigen::Vector3d spacing;
+  Eigen::Matrix3d direction;
   for (int c = 0; c < 3; ++c) {
     const double len = axes_mm.col(c).norm();
     if (!(len > 0)) throw InputError(file, field, "axis " + std::to_string(c) + " has zero length");
-    volume.spacing_mm[c] = len;
-    volume.direction.col(c) = axes_mm.col(c) / len;
+    spacing[c] = len;
+    direction.col(c) = axes_mm.col(c) / len;
   }
-  if (std::abs(volume.direction.determinant()) < 1e-6)
+  if (std::abs(direction.determinant()) < 1e-6)
     throw InputError(file, field, "the three axis vectors are linearly dependent");
+  volume.spacing_mm = spacing;
+  volume.direction = direction;
   volume.origin_mm = origin_mm;
 }
 

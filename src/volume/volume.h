@@ -73,7 +73,7 @@ std::vector<std::int64_t> histogram(const Volume& v, const ValueRange& range, in
 // Whether two volumes hold the same voxels (type, size and every sample bit for bit; NaN equals NaN).
 bool same_voxels(const Volume& a, const Volume& b);
 
-// Multi-line human summary: size, type, spacing, origin, direction, unit, value range.
+// Multi-line human summary: size, type, spacing, origin, direction, unit (no statistics: see value_range).
 std::string describe(const Volume& v);
 
 }  // namespace siv

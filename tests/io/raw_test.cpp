@@ -1,2 +1,0 @@
-// placeholder while being written
-#include <catch2/catch.hpp>
