@@ -16,7 +16,11 @@ option(SIV_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
 option(SIV_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(SIV_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
-if(SIV_SANITIZE)
+if(SIV_BUILD_FUZZ)
+  # Every target gets coverage instrumentation and the sanitizers; only fuzz/ links libFuzzer's main.
+  add_compile_options(-g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(SIV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()

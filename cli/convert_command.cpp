@@ -33,6 +33,17 @@ int run_convert(const ConvertArgs& args) {
   std::error_code ec;
   if (std::filesystem::exists(out, ec) && !args.force)
     throw InputError(out, "", "already exists; pass --force to overwrite it");
+  if (detect_volume_format(out) == VolumeFormat::SliceSequence && !args.force) {
+    std::vector<std::filesystem::path> existing;
+    try {
+      existing = list_slice_files(out, {});
+    } catch (const InputError&) {
+      // no slices of that name yet
+    }
+    if (!existing.empty())
+      throw InputError(out, "", std::to_string(existing.size()) + " slices of this name exist already (" +
+                                    existing.front().filename().string() + ", ...); pass --force to overwrite them");
+  }
   if (std::filesystem::equivalent(args.input, out, ec))
     throw InputError(out, "", "is the input file; write to another file");
   VolumeWriteParams wp;

@@ -99,5 +99,27 @@ for fmt in nrrd mha mhd hdr; do
   check "info on .$fmt shows the range" out_has "-1024 .. 2986"
 done
 
+mkdir "$tmp/slices"
+run convert "$ct" "$tmp/slices/ct_%03d.png"
+check "int16 volume to PNG slices is refused (PNG holds u8/u16)" rc_is 2
+check "the refusal names the type" err_has "type"
+check "the refusal leaves no slice" test -z "$(ls -A "$tmp/slices")"
+head -c $((32 * 24 * 5 * 2)) /dev/urandom >"$tmp/u16.raw"
+run convert "$tmp/u16.raw" "$tmp/slices/s_%03d.png" --raw-size 32,24,5 --raw-type u16
+check "u16 raw to PNG slices" rc_is 0
+check "five slices written" test "$(ls "$tmp/slices" | wc -l)" = 5
+run convert "$tmp/u16.raw" "$tmp/slices/s_%03d.png" --raw-size 32,24,5 --raw-type u16
+check "existing slices are not overwritten" rc_is 2
+check "the refusal says --force" err_has "--force"
+run info "$tmp/slices" --slices 1:3 --spacing 0.5,0.5,2
+check "a slice folder with a selection" rc_is 0
+check "the selection has three slices" out_has "32 x 24 x 3"
+check "the spacing is the given one" out_has "0.5 0.5 2 mm"
+run info "$tmp/slices/s_%03d.png" --slices 0:4:2
+check "a slice pattern with a step" out_has "32 x 24 x 3"
+run info "$tmp/slices" --slices 3:1
+check "a backwards selection exits 2" rc_is 2
+check "the selection error names --slices or slices" err_has "slices"
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
