@@ -28,3 +28,13 @@ catch_discover_tests(siv_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # The command line, end to end (exit codes, messages, no partial output).
 add_test(NAME cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:siv> ${SIV_SHARE_DIR}/sample/cranium.nrrd)
+
+# CTest names come from the test case names; brackets in a name break CMake's list handling in
+# catch_discover_tests (every later test would fold into one), so refuse them at configure time.
+file(GLOB_RECURSE siv_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(source ${siv_test_sources})
+  file(STRINGS ${source} bracketed REGEX "TEST_CASE\\(\"[^\"]*[][][^\"]*\"")
+  if(bracketed)
+    message(FATAL_ERROR "${source}: a TEST_CASE name holds '[' or ']', which breaks CTest discovery: ${bracketed}")
+  endif()
+endforeach()

@@ -34,7 +34,7 @@ TEST_CASE("Pcg32 is reproducible and differs across seeds and streams", "[rng]")
   CHECK(first_outputs(siv::Pcg32(), 4) == first_outputs(siv::Pcg32(), 4));
 }
 
-TEST_CASE("Pcg32 uniform lies in [0, 1) with mean 0.5", "[rng]") {
+TEST_CASE("Pcg32 uniform lies in 0 <= u < 1 with mean 0.5", "[rng]") {
   siv::Pcg32 rng(2024, 17);
   const int n = 100000;
   double sum = 0, lo = 1, hi = 0;

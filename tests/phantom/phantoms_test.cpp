@@ -419,7 +419,7 @@ TEST_CASE("Marschner-Lobb analytic gradient matches finite differences", "[phant
   }
 }
 
-TEST_CASE("Marschner-Lobb volume samples the signal on [-1, 1]^3", "[phantom]") {
+TEST_CASE("Marschner-Lobb volume samples the signal on the cube -1..1 mm", "[phantom]") {
   const siv::MarschnerLobb ml;
   const siv::PhantomParams p = siv::marschner_lobb_grid(ml, 41);
   const Volume v = siv::make_phantom(ml, p);
