@@ -8,3 +8,8 @@ target_compile_options(siv_warnings INTERFACE
 if(SIV_WERROR)
   target_compile_options(siv_warnings INTERFACE -Werror)
 endif()
+if(SIV_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # ASan's instrumentation misleads GCC 12's flow analysis into false -Wmaybe-uninitialized reports inside
+  # libstdc++ (std::regex, std::optional); the normal build keeps the warning.
+  target_compile_options(siv_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
