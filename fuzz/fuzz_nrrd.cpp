@@ -1,27 +1,12 @@
-// libFuzzer target for the NRRD reader (src/io/nrrd_*.cpp): each input is written to a per-process
-// temporary .nrrd and read back; only siv::Error may escape the reader, anything else (a crash, a sanitizer
-// report, another exception) is a bug. Detached data files named by the input are looked up in /tmp.
-#include <unistd.h>
-
-#include <cstddef>
-#include <cstdint>
-#include <cstdio>
-#include <string>
-
-#include "core/error.h"
+// libFuzzer target for the NRRD reader: any bytes, read as a .nrrd file, must give a volume or throw a
+// siv::Error; anything else (a crash, a sanitizer report, another exception) is a bug. Detached data files
+// named by the input are looked up in the scratch folder.
+#include "fuzz_input.h"
 #include "io/nrrd.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::string path = "/tmp/fuzz_nrrd_" + std::to_string(::getpid()) + ".nrrd";
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return 0;
-  const bool written = std::fwrite(data, 1, size, f) == size;
-  if (std::fclose(f) != 0 || !written) return 0;
-  try {
-    const siv::Volume v = siv::read_nrrd(path, siv::ReadOptions{.max_volume_bytes = 64 << 20});
-    (void)v.voxel_count();
-  } catch (const siv::Error&) {
-    // Bad input, reported as such: what the reader is meant to do.
-  }
+  static const auto path = siv::fuzz::scratch_folder() / "input.nrrd";
+  if (!siv::fuzz::write_input(path, data, size)) return 0;
+  siv::fuzz::expect_volume_or_error([&] { return siv::read_nrrd(path, siv::fuzz::fuzz_read_options()); });
   return 0;
 }
