@@ -65,7 +65,8 @@ void write_temporary(const std::filesystem::path& tmp, const std::filesystem::pa
                      std::span<const std::byte> bytes) {
   UniqueFile f(std::fopen(tmp.c_str(), "wb"));
   if (!f) throw IoError(target, "cannot create: " + errno_text());
-  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f.get()) == bytes.size() && std::fflush(f.get()) == 0;
+  const bool ok = (bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f.get()) == bytes.size()) &&
+                  std::fflush(f.get()) == 0;
   const std::string why = ok ? "" : errno_text();
   const bool closed = std::fclose(f.release()) == 0;
   if (!ok || !closed) {
