@@ -2,3 +2,23 @@
 add_executable(siv_bench read_bench.cpp)
 target_link_libraries(siv_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
 target_compile_definitions(siv_bench PRIVATE SIV_SAMPLE_CT="${SIV_SHARE_DIR}/sample/cranium.nrrd")
+
+# Region growing on the sample CT against a queue BFS and, when found, ITK's ConnectedThresholdImageFilter.
+# ITK (Debian: libinsighttoolkit5-dev) is optional and used by this benchmark only; its headers are SYSTEM so
+# that our warnings do not fire inside them.
+add_executable(siv_grow_bench region_grow_bench.cpp)
+target_link_libraries(siv_grow_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
+target_compile_definitions(siv_grow_bench PRIVATE SIV_SAMPLE_CT="${SIV_SHARE_DIR}/sample/cranium.nrrd")
+find_package(ITK QUIET COMPONENTS ITKCommon ITKRegionGrowing)
+if(ITK_FOUND)
+  message(STATUS "siv_grow_bench: comparing with ITK ${ITK_VERSION}")
+  target_include_directories(siv_grow_bench SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
+  target_link_libraries(siv_grow_bench PRIVATE ${ITK_LIBRARIES})
+  target_compile_definitions(siv_grow_bench PRIVATE SIV_HAVE_ITK)
+else()
+  message(STATUS "siv_grow_bench: ITK not found (libinsighttoolkit5-dev), benchmarking without it")
+endif()
+
+# Writing Drawings to every format (render/).
+add_executable(siv_drawing_bench drawing_bench.cpp)
+target_link_libraries(siv_drawing_bench PRIVATE siv_core siv_render siv_warnings benchmark::benchmark)

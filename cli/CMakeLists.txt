@@ -3,6 +3,7 @@ add_executable(siv
   main.cpp
   info_command.cpp
   convert_command.cpp
+  segment_command.cpp
   volume_options.cpp
 )
 target_include_directories(siv PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -12,5 +12,6 @@ using Action = std::function<int()>;
 // Each registers a subcommand on `app` and sets `action` to run it when chosen.
 void add_info_command(CLI::App& app, Action& action);
 void add_convert_command(CLI::App& app, Action& action);
+void add_segment_command(CLI::App& app, Action& action);
 
 }  // namespace siv::cli

@@ -1,3 +1,17 @@
 # render/: turns a Drawing into PNG, PDF, SVG, PS and EPS through Cairo; sees nothing but the Drawing.
-# Its library, siv_render, arrives with the drawing-model issue; it may link siv_core's Drawing and Cairo,
-# never OpenGL or the viewer.
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf cairo-svg cairo-ps cairo-png)
+
+add_library(siv_render STATIC
+  render.cpp
+  cairo_handles.cpp
+  paint.cpp
+  stroke_geometry.cpp
+  png_encode.cpp
+  png_format.cpp
+  pdf_format.cpp
+  svg_format.cpp
+  ps_format.cpp
+  eps_format.cpp
+)
+target_include_directories(siv_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(siv_render PUBLIC siv_core PkgConfig::CAIRO PRIVATE siv_warnings PNG::PNG)

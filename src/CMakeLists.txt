@@ -17,9 +17,19 @@ add_library(siv_core STATIC
   io/slice_sequence.cpp
   io/volume_io.cpp
   phantom/phantoms.cpp
+  drawing/drawing.cpp
+  drawing/drawing_dump.cpp
+  io/itksnap_labels.cpp
+  io/seg_nrrd.cpp
+  segment/edit_history.cpp
+  segment/region.cpp
+  segment/region_grow.cpp
+  segment/segmentation.cpp
+  session/replay.cpp
+  session/session.cpp
   volume/volume.cpp
 )
 target_include_directories(siv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(siv_core
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE siv_warnings ZLIB::ZLIB BZip2::BZip2 PNG::PNG TIFF::TIFF)

@@ -13,18 +13,28 @@ add_executable(siv_tests
   io/volume_io_test.cpp
   io/sample_ct_test.cpp
   phantom/phantoms_test.cpp
+  segment/edit_history_test.cpp
+  segment/region_grow_test.cpp
+  segment/segmentation_test.cpp
+  io/seg_nrrd_test.cpp
+  io/itksnap_labels_test.cpp
+  session/session_test.cpp
+  drawing/drawing_test.cpp
   volume/volume_test.cpp
   support/test_paths.cpp
   support/test_volumes.cpp
 )
 target_include_directories(siv_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(siv_tests PRIVATE siv_core siv_warnings Catch2::Catch2WithMain PNG::PNG TIFF::TIFF ZLIB::ZLIB)
+target_link_libraries(siv_tests PRIVATE siv_core nlohmann_json::nlohmann_json siv_warnings Catch2::Catch2WithMain PNG::PNG TIFF::TIFF ZLIB::ZLIB)
 target_compile_definitions(siv_tests PRIVATE
   SIV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SIV_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
   SIV_SAMPLE_CT="${SIV_SHARE_DIR}/sample/cranium.nrrd"
   SIV_BINARY="$<TARGET_FILE:siv>")
 catch_discover_tests(siv_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The Cairo backend's tests (their own executable: they link render/ and call the real clients).
+add_subdirectory(render)
 
 # The command line, end to end (exit codes, messages, no partial output).
 add_test(NAME cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:siv> ${SIV_SHARE_DIR}/sample/cranium.nrrd)

@@ -121,5 +121,38 @@ run info "$tmp/slices" --slices 3:1
 check "a backwards selection exits 2" rc_is 2
 check "the selection error names --slices or slices" err_has "slices"
 
+# siv segment: three segments on the sample CT, the session, and its replay.
+run segment "$ct" --segment scalp --label 2 --tolerance 30 --grow 58,128,54 \
+  --segment brain --label 4 --tolerance 20 --grow 80,128,54 \
+  --segment skull --label 5 --range 300,3100 --grow 64,128,54 -o "$tmp/head.seg.nrrd" --session "$tmp/head.json"
+check "segment exits 0" rc_is 0
+check "segment prints the seed value and count" out_has "seed value 675 HU, 403367 voxels"
+check "segment writes the .seg.nrrd" test -s "$tmp/head.seg.nrrd"
+check "the .seg.nrrd has Slicer's fields" grep -qa "Segment2_Name:=skull" "$tmp/head.seg.nrrd"
+check "the interest label travels in the tags" grep -qa "SIV.InterestLabel:5|" "$tmp/head.seg.nrrd"
+run segment --ops "$tmp/head.json" -o "$tmp/again.seg.nrrd"
+check "replaying the session exits 0" rc_is 0
+check "replaying the session gives the same file" cmp -s "$tmp/head.seg.nrrd" "$tmp/again.seg.nrrd"
+run segment "$ct" --tolerance 10 --grow 300,0,0 -o "$tmp/bad1.seg.nrrd"
+check "a seed outside the volume exits 2" rc_is 2
+check "the error names the seed" err_has "seed"
+check "no output for a bad seed" test ! -e "$tmp/bad1.seg.nrrd"
+run segment "$ct" --tolerance nan --grow 1,1,1 -o "$tmp/bad2.seg.nrrd"
+check "a NaN tolerance exits 2" rc_is 2
+run segment "$ct" --tolerance -3 --grow 1,1,1 -o "$tmp/bad3.seg.nrrd"
+check "a negative tolerance exits 2" rc_is 2
+run segment "$ct" --segment a --label 9 --tolerance 3 --grow 1,1,1 -o "$tmp/bad4.seg.nrrd"
+check "a label out of range exits 2" rc_is 2
+check "the error names --label" err_has "--label"
+printf '{"format": "siv-session", "version": 1, "volume": "%s", "operations": [{"op": "grow", "seed": [1,1,1], "tolerance": 3, "connectivity": 6, "segment": "ghost", "mode": "add"}]}' "$(realpath "$ct")" >"$tmp/ghost.json"
+run segment --ops "$tmp/ghost.json" -o "$tmp/bad5.seg.nrrd"
+check "an unknown segment exits 2" rc_is 2
+check "the error names the operation" err_has "operations[0]"
+check "no output for an unknown segment" test ! -e "$tmp/bad5.seg.nrrd"
+run segment --ops "$ct" -o "$tmp/bad6.seg.nrrd"
+check "a session that is not JSON exits 2" rc_is 2
+run segment "$ct" --tolerance 3 --grow 1,1,1 -o "$tmp/head.seg.nrrd"
+check "segment refuses to overwrite" rc_is 2
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
