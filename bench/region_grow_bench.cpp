@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -152,7 +153,13 @@ std::size_t check_identical() {
   std::int64_t largest_count = -1;
   for (std::size_t i = 0; i < cases().size(); ++i) {
     const Case& c = cases()[i];
-    const siv::Region r = siv::grow_region(ct(), c.params);
+    // The first grow of a region, with fresh buffers whose pages are faulted in (the first in the process
+    // pays most: later allocations get back pages freed before)
+    const siv::Volume& volume = ct();
+    const auto start = std::chrono::steady_clock::now();
+    const siv::Region r = siv::grow_region(volume, c.params);
+    const double first_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const auto [lo, hi] = int16_interval(c.params);
     QueueBfs bfs;
     const std::int64_t count = bfs.grow(ct_voxels(), c.params.seed, lo, hi);
@@ -171,8 +178,8 @@ std::size_t check_identical() {
       largest = i;
       largest_count = r.voxel_count;
     }
-    std::printf("%-6s %s: %s, identical masks (SIV, queue BFS%s)\n", c.name, siv::to_string(c.params).c_str(),
-                siv::grow_summary(r, ct().unit).c_str(),
+    std::printf("%-6s %s: %s, first grow %.1f ms; identical masks (SIV, queue BFS%s)\n", c.name,
+                siv::to_string(c.params).c_str(), siv::grow_summary(r, ct().unit).c_str(), first_ms,
 #if defined(SIV_HAVE_ITK)
                 ", ITK"
 #else
@@ -192,12 +199,6 @@ void BM_SivGrow(benchmark::State& state, const Case& c) {
     benchmark::DoNotOptimize(region.voxel_count);
   }
   state.counters["voxels"] = static_cast<double>(region.voxel_count);
-}
-
-// The same with fresh buffers each time (the convenience overload): faulting in a new 7 MB mask and the
-// workspace is what reusing them saves.
-void BM_SivGrowFresh(benchmark::State& state, const Case& c) {
-  for (auto _ : state) benchmark::DoNotOptimize(siv::grow_region(ct(), c.params).voxel_count);
 }
 
 void BM_QueueBfs(benchmark::State& state, const Case& c) {
@@ -283,8 +284,6 @@ int main(int argc, char** argv) {
 #endif
   }
   const Case& big = cases()[largest];
-  benchmark::RegisterBenchmark((std::string("siv_grow_fresh/") + big.name).c_str(), BM_SivGrowFresh, big)
-      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("floor_count", BM_FloorCount)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("floor_read", BM_FloorRead)->Unit(benchmark::kMillisecond);
 
@@ -305,7 +304,5 @@ int main(int argc, char** argv) {
   const std::string b = std::string("siv_grow/") + big.name;
   std::printf("  largest region (%s) over the floors: %s floor_count, %s floor_read\n", big.name,
               reporter.ratio(b, "floor_count").c_str(), reporter.ratio(b, "floor_read").c_str());
-  std::printf("  %s with fresh buffers over reused ones: %s\n", big.name,
-              reporter.ratio(std::string("siv_grow_fresh/") + big.name, b).c_str());
   return 0;
 }

@@ -18,7 +18,7 @@ namespace siv::cli {
 namespace {
 
 struct SegmentArgs {
-  std::string volume, output, ops_file, session_out;
+  std::string volume, output, ops_file, session_out, start;
   VolumeInputOptions input;
   int label_count = 5;
   bool force = false;
@@ -177,6 +177,12 @@ int run_segment(CLI::App& cmd, const SegmentArgs& a) {
   if (session.volume.empty()) throw InputError("", "VOLUME", "name the volume (or give --ops with a session that does)");
   const Volume volume = read_volume(session.volume, make_read_params(a.input));
   Segmentation seg = make_segmentation(volume);
+  if (!a.start.empty()) {
+    // Continue from an existing segmentation: it must lie on the volume's grid.
+    const std::string name = to_lower(a.start);
+    seg = ends_with(name, ".nrrd") ? read_seg_nrrd(a.start) : read_labelmap(a.start);
+    check_matches(seg, volume, a.start);
+  }
   set_label_count(seg, a.label_count);
 
   ReplayContext context;
@@ -218,6 +224,7 @@ void add_segment_command(CLI::App& app, Action& action) {
   cmd->add_option("-o,--output", a->output, "Output: NAME.seg.nrrd (3D Slicer), or a labelmap .nrrd/.nii/.nii.gz "
                                             "(+ NAME_labels.txt, ITK-SNAP's label description)");
   cmd->add_option("--ops", a->ops_file, "Replay the operations of this session file first");
+  cmd->add_option("--segmentation", a->start, "Start from this segmentation (.seg.nrrd or a labelmap) of VOLUME");
   cmd->add_option("--session", a->session_out, "Also write the session (volume, segmentation, operations) as JSON");
   cmd->add_option("--labels", a->label_count, "Number of interest labels, 1..N (default 5)");
   cmd->add_flag("-f,--force", a->force, "Overwrite existing output files");

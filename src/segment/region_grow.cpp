@@ -4,9 +4,9 @@
 // member of a neighbour row seed it, and the runs through the seeds join, 64 voxels per word (carry and
 // Kogge-Stone fills); then the neighbour rows that now have a seed go on the stack. Only rows the region
 // reaches are read, each once, so a grow costs in proportion to the region's rows, not to the volume.
-// Measured on the sample CT (bench/region_grow_bench.cpp, 2-core shared machine): the air around the head
-// (4.3 M voxels) about 4 ms against 2.2 ms for one streaming pass over the volume; ITK's
-// ConnectedThresholdImageFilter is about 50x slower there, 20x on the brain and 9x on the skull.
+// Measured with bench/region_grow_bench.cpp on the sample CT (shared 2-core machine, ratios within one run):
+// ITK's ConnectedThresholdImageFilter takes 30-40x as long on the air around the head, 13x on the brain and
+// 6x on the skull; the air (4.3 M voxels, every row) takes 1.5-2.8x one count-in-range pass over the volume.
 #include "segment/region_grow.h"
 
 #include <algorithm>
@@ -145,7 +145,8 @@ std::int64_t popcount(std::uint64_t x) {
 
 // One grow as a flood over bit rows (the file's opening comment). Rows live in the workspace as
 // [passes: ceil(nx / 64) words][members: as many], and are numbered r = y + ny * z, so voxel (x, y, z) is
-// x + nx * r in the volume and the mask. The 2 x 1.8 MB of bits of the sample CT stay in cache.
+// x + nx * r in the volume and the mask. All the bits of the sample CT (64 bytes a row, 1.8 MB) stay in
+// cache.
 template <class T>
 class RowFlood {
  public:
@@ -190,6 +191,7 @@ class RowFlood {
     std::fill(gained_, gained_ + words_, 0);
     gained_[seed.x >> 6] = std::uint64_t{1} << (seed.x & 63);
     join_runs(r0);
+    grew(seed.y, seed.z);
     queue_neighbours(seed.y, seed.z);
 
     // Look at queued rows until none is left (last in, first out: the flood stays local, in cache)
@@ -219,7 +221,10 @@ class RowFlood {
         }
         gained_[w] = candidates(r, w) & near;
       }
-      if (join_runs(r)) queue_neighbours(row.y, row.z);
+      if (join_runs(r)) {
+        grew(row.y, row.z);
+        queue_neighbours(row.y, row.z);
+      }
     }
     return count_;
   }
@@ -228,19 +233,19 @@ class RowFlood {
   // every touched row back to untouched.
   Box3 write_and_reset(Array3<std::uint8_t>& mask) {
     std::uint8_t* m = mask.data().data();
-    std::int64_t min_x = nx_, max_x = -1, min_y = ny_, max_y = -1, min_z = nz_, max_z = -1;
+    std::int64_t min_x = nx_, max_x = -1;
     for (const std::int32_t r : touched_rows_) {
-      std::uint64_t* row_members = members(r);
+      const std::uint64_t* row_members = members(r);
       std::uint8_t* out_row = m + nx_ * std::int64_t{r};  // mask index x + nx * (y + ny * z) = x + nx * r
-      bool has_members = false;
       for (std::int64_t w = 0; w < words_; ++w) {
         const std::uint64_t word = row_members[w];
         if (!word) continue;
-        has_members = true;
         min_x = std::min<std::int64_t>(min_x, 64 * w + std::countr_zero(word));
         max_x = std::max<std::int64_t>(max_x, 64 * w + 63 - std::countl_zero(word));
         std::uint8_t* out = out_row + 64 * w;
-        if (64 * w + 64 <= nx_ && std::endian::native == std::endian::little) {
+        if (word == kAll && 64 * w + 64 <= nx_) {
+          std::memset(out, 1, 64);
+        } else if (64 * w + 64 <= nx_ && std::endian::native == std::endian::little) {
           for (int b = 0; b < 8; ++b) std::memcpy(out + 8 * b, &kSpreadBits[(word >> (8 * b)) & 0xffu], 8);
         } else {
           for (std::int64_t k = 0; k < 64 && 64 * w + k < nx_; ++k)
@@ -249,17 +254,10 @@ class RowFlood {
       }
       // The whole buffer is 0 between grows, so a later grid of another shape finds no stale bits
       std::fill(passes(r), passes(r) + 2 * words_, 0);
-      if (has_members) {
-        const std::int64_t y = r % ny_, z = r / ny_;
-        min_y = std::min(min_y, y);
-        max_y = std::max(max_y, y);
-        min_z = std::min(min_z, z);
-        max_z = std::max(max_z, z);
-      }
       state_[r] = 0;
     }
     touched_rows_.clear();
-    return Box3{{min_x, min_y, min_z}, {max_x + 1, max_y + 1, max_z + 1}};
+    return Box3{{min_x, min_y_, min_z_}, {max_x + 1, max_y_ + 1, max_z_ + 1}};
   }
 
  private:
@@ -372,6 +370,14 @@ class RowFlood {
     return any != 0;
   }
 
+  // Row (y, z) has gained members: it is inside the bounds.
+  void grew(std::int64_t y, std::int64_t z) {
+    min_y_ = std::min(min_y_, y);
+    max_y_ = std::max(max_y_, y);
+    min_z_ = std::min(min_z_, z);
+    max_z_ = std::max(max_z_, z);
+  }
+
   // Queues the neighbour rows of row (y, z) that have a candidate next to a voxel it has just gained: only
   // those can grow now (the others have no seed from it, and had none left before).
   void queue_neighbours(std::int64_t y, std::int64_t z) {
@@ -435,6 +441,7 @@ class RowFlood {
   std::vector<std::int32_t>& touched_rows_;
   std::vector<Row>& queue_;
   std::int64_t count_ = 0;
+  std::int64_t min_y_ = std::numeric_limits<std::int64_t>::max(), min_z_ = min_y_, max_y_ = -1, max_z_ = -1;
 };
 
 // Sizes the workspace for `size` and returns the 64-byte aligned start of its row bits, every row untouched.

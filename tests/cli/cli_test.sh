@@ -123,7 +123,7 @@ check "the selection error names --slices or slices" err_has "slices"
 
 # siv segment: three segments on the sample CT, the session, and its replay.
 run segment "$ct" --segment scalp --label 2 --tolerance 30 --grow 58,128,54 \
-  --segment brain --label 4 --tolerance 20 --grow 80,128,54 \
+  --segment brain --label 4 --tolerance 8 --grow 150,100,54 \
   --segment skull --label 5 --range 300,3100 --grow 64,128,54 -o "$tmp/head.seg.nrrd" --session "$tmp/head.json"
 check "segment exits 0" rc_is 0
 check "segment prints the seed value and count" out_has "seed value 675 HU, 403367 voxels"
@@ -153,6 +153,16 @@ run segment --ops "$ct" -o "$tmp/bad6.seg.nrrd"
 check "a session that is not JSON exits 2" rc_is 2
 run segment "$ct" --tolerance 3 --grow 1,1,1 -o "$tmp/head.seg.nrrd"
 check "segment refuses to overwrite" rc_is 2
+
+run segment "$ct" --segmentation "$tmp/head.seg.nrrd" --segment skull --label 3 --segment eye --tolerance 5 --grow 1,1,1 -o "$tmp/more.seg.nrrd"
+check "segment continues from an existing segmentation" rc_is 0
+check "the old segments are kept" grep -qa "Segment0_Name:=scalp" "$tmp/more.seg.nrrd"
+check "the relabelled segment has its new label" grep -qa "SIV.InterestLabel:3|" "$tmp/more.seg.nrrd"
+run segment "$ct" --segmentation "$ct" --tolerance 5 --grow 1,1,1 -o "$tmp/bad7.seg.nrrd"
+check "a CT given as a segmentation exits 2" rc_is 2
+check "no output when the segmentation is bad" test ! -e "$tmp/bad7.seg.nrrd"
+run segment "$ct" --segmentation "$tmp/u16.raw" --tolerance 5 --grow 1,1,1 -o "$tmp/bad8.seg.nrrd"
+check "a file that is not a segmentation exits 2" rc_is 2
 
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
