@@ -35,6 +35,7 @@ find_package(PNG REQUIRED)
 find_package(TIFF REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
 
 # Where the sample data and shared resources live (share/ of the source tree).
 set(SIV_SHARE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/share")

@@ -28,8 +28,16 @@ add_library(siv_core STATIC
   session/replay.cpp
   session/session.cpp
   volume/volume.cpp
+  camera/camera.cpp
+  gbuffer/gbuffers.cpp
+  gbuffer/gradient.cpp
+  gbuffer/raycast.cpp
+  light/light_map.cpp
+  npr/silhouette.cpp
+  npr/shading.cpp
+  style/style.cpp
 )
 target_include_directories(siv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(siv_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE siv_warnings ZLIB::ZLIB BZip2::BZip2 PNG::PNG TIFF::TIFF)

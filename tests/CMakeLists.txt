@@ -21,6 +21,13 @@ add_executable(siv_tests
   session/session_test.cpp
   drawing/drawing_test.cpp
   volume/volume_test.cpp
+  camera/camera_test.cpp
+  gbuffer/gradient_test.cpp
+  gbuffer/raycast_test.cpp
+  light/light_map_test.cpp
+  npr/silhouette_test.cpp
+  npr/shading_test.cpp
+  style/style_test.cpp
   support/test_paths.cpp
   support/test_volumes.cpp
 )

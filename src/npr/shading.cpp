@@ -1,0 +1,1 @@
+#include "npr/shading.h"

@@ -1,0 +1,41 @@
+// Greyscale shading (thesis 6.4): the reversed light map as a continuous-tone wash. A shade threshold per
+// interest label lets lit areas fade into the paper until only the shadows remain; one shade maximum for the
+// whole image sets the darkest ink. It becomes a raster layer of the Drawing clipped by the vector outline
+// of its label's region.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "drawing/drawing.h"
+#include "gbuffer/gbuffers.h"
+#include "light/light_map.h"
+
+namespace siv {
+
+struct ShadingLabelParams {  // per interest label (the thesis's pink fields)
+  double threshold = 0;      // 0..1 (< 1): ink = max(0, (1 - I - threshold) / (1 - threshold)) before scaling
+  friend bool operator==(const ShadingLabelParams&, const ShadingLabelParams&) = default;
+};
+struct ShadingGlobalParams {  // for the whole image (the thesis's grey field)
+  double shade_maximum = 1;   // the darkest ink, 0..1: ink is scaled into [0, shade_maximum]
+  friend bool operator==(const ShadingGlobalParams&, const ShadingGlobalParams&) = default;
+};
+
+// Throw InputError (field "...threshold", "shading.shade_maximum") for a value out of range or not finite.
+void check_shading_params(const ShadingLabelParams& params, const std::string& where = "shading");
+void check_shading_params(const ShadingGlobalParams& params, const std::string& where = "shading");
+
+// The shading image of one label, G-buffer px: ink 0..1 from the blurred light map at the label's pixels,
+// and outside them the nearest inside value carried out a few pixels (so the smooth resampling along the
+// clip edge does not pull in paper); 0 elsewhere.
+Image<float> shading_image(const GBuffers& gbuffers, const LightMap& light, std::uint8_t label,
+                           const ShadingLabelParams& label_params, const ShadingGlobalParams& global);
+
+// The label's shading as a layer named `name`: a float raster of the shading image placed one raster pixel
+// per G-buffer pixel (image_from_raster = identity), filter Smooth, clipped by label_region_clip.
+// A label with no pixels gives a layer with no raster.
+Layer shading_layer(const GBuffers& gbuffers, const LightMap& light, std::uint8_t label,
+                    const ShadingLabelParams& label_params, const ShadingGlobalParams& global, std::string name);
+
+}  // namespace siv

@@ -1,0 +1,27 @@
+// The vector outline of a label's region in the G-buffer: closed sub-pixel polygons from marching squares
+// over a smooth field, used to clip the shading raster so its edge lies exactly where an outline is drawn
+// (beyond the thesis: its figure 7.4 shows shading and outlines a pixel or two apart).
+#pragma once
+
+#include <cstdint>
+
+#include "drawing/drawing.h"
+#include "gbuffer/gbuffers.h"
+
+namespace siv {
+
+// The field f whose 0.5 level line bounds the pixels whose label is `label`: f = coverage where the pixel
+// has this label or no hit at all (so against the background the line is the smooth silhouette), and 0
+// where it hit another label (so between labels the line runs between the pixels). Outside the image f = 0.
+Image<float> label_region_field(const GBuffers& gbuffers, std::uint8_t label);
+
+// Closed polygons (image px, pixel centres at +0.5) around the region where `field` >= level, found by
+// marching squares with linearly interpolated vertices; saddles are resolved by the cell's mean. Every
+// subpath is closed and non-self-intersecting; the fill rule is EvenOdd (holes are subpaths of their own).
+// An empty region gives no subpaths.
+ClipPath level_set_region(const Image<float>& field, double level = 0.5);
+
+// label_region_field then level_set_region.
+ClipPath label_region_clip(const GBuffers& gbuffers, std::uint8_t label);
+
+}  // namespace siv

@@ -1,0 +1,1 @@
+#include "gbuffer/gradient.h"

@@ -1,0 +1,1 @@
+#include "light/light_map.h"

@@ -1,0 +1,1 @@
+#include "npr/silhouette.h"
