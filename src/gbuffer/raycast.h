@@ -6,7 +6,9 @@
 // bricks that hold drawn voxels, so the cost follows the visible surface; rows are cast on every core.
 #pragma once
 
+#include <filesystem>
 #include <functional>
+#include <string>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -46,8 +48,9 @@ struct RaycastParams {
   ProgressFn progress;                         // optional
 };
 
-// Throws InputError (field "raycast.<name>") for a value out of range or not finite.
-void check_raycast_params(const RaycastParams& params);
+// Throws InputError naming `file` and the field (where + ".step_voxels") for a value out of range or not finite.
+void check_raycast_params(const RaycastParams& params, const std::filesystem::path& file = {},
+                          const std::string& where = "raycast");
 
 // Casts the camera's rays. The segmentation must match the volume's grid (check_matches); voxels of
 // segments whose interest label is not drawn are transparent.

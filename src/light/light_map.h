@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <filesystem>
+#include <string>
 
 #include "camera/camera.h"
 #include "gbuffer/gbuffers.h"
@@ -24,8 +26,9 @@ struct LightParams {
   friend bool operator==(const LightParams&, const LightParams&) = default;
 };
 
-// Throws InputError (field "light.<name>") for a value out of range or not finite.
-void check_light_params(const LightParams& params);
+// Throws InputError naming `file` and the field (where + ".theta_deg") for a value out of range or not finite.
+void check_light_params(const LightParams& params, const std::filesystem::path& file = {},
+                        const std::string& where = "light");
 
 // The unit direction toward the light in world space for this camera ((90, 0) rakes from the image's left).
 Eigen::Vector3d light_direction(const Camera& camera, double theta_deg, double phi_deg);

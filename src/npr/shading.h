@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include "drawing/drawing.h"
@@ -22,9 +23,11 @@ struct ShadingGlobalParams {  // for the whole image (the thesis's grey field)
   friend bool operator==(const ShadingGlobalParams&, const ShadingGlobalParams&) = default;
 };
 
-// Throw InputError (field "...threshold", "shading.shade_maximum") for a value out of range or not finite.
-void check_shading_params(const ShadingLabelParams& params, const std::string& where = "shading");
-void check_shading_params(const ShadingGlobalParams& params, const std::string& where = "shading");
+// Throw InputError naming `file` and the field (where + ".threshold", where + ".shade_maximum") for a value out of range or not finite.
+void check_shading_params(const ShadingLabelParams& params, const std::filesystem::path& file = {},
+                          const std::string& where = "shading");
+void check_shading_params(const ShadingGlobalParams& params, const std::filesystem::path& file = {},
+                          const std::string& where = "shading");
 
 // The shading image of one label, G-buffer px: ink 0..1 from the blurred light map at the label's pixels,
 // and outside them the nearest inside value carried out a few pixels (so the smooth resampling along the
