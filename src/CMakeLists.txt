@@ -9,6 +9,7 @@ add_library(siv_core STATIC
   io/file_io.cpp
   io/read_options.cpp
   io/text_fields.cpp
+  io/json_reader.cpp
   io/nrrd_header.cpp
   io/nrrd_read.cpp
   io/nrrd_write.cpp

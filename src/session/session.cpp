@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "io/file_io.h"
+#include "io/json_reader.h"
 
 namespace siv {
 namespace {
@@ -20,78 +21,9 @@ constexpr const char* kFormat = "siv-session";
 constexpr int kVersion = 1;
 
 // ---------------------------------------------------------------------------------------------------------
-// Reading helpers: every failure names the file and the JSON path.
+// Reading helpers for the session's own values (the generic ones are JsonReader's).
 
-struct Reader {
-  const std::filesystem::path& file;
-
-  [[noreturn]] void fail(const std::string& path, const std::string& message) const { throw InputError(file, path, message); }
-
-  static std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
-
-  static const char* type_name(const json& v) {
-    switch (v.type()) {
-      case json::value_t::null: return "null";
-      case json::value_t::object: return "an object";
-      case json::value_t::array: return "an array";
-      case json::value_t::string: return "a string";
-      case json::value_t::boolean: return "a boolean";
-      case json::value_t::number_integer:
-      case json::value_t::number_unsigned: return "an integer";
-      case json::value_t::number_float: return "a number";
-      default: return "something else";
-    }
-  }
-
-  void expect_object(const json& v, const std::string& path) const {
-    if (!v.is_object()) fail(path, std::string("must be an object, found ") + type_name(v));
-  }
-
-  // Refuses keys outside `allowed`.
-  void only_keys(const json& obj, const std::string& path, std::initializer_list<const char*> allowed) const {
-    for (const auto& [k, v] : obj.items()) {
-      bool known = false;
-      for (const char* a : allowed) known = known || k == a;
-      if (!known) {
-        std::string list;
-        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(join(path, k), "unknown key (allowed here: " + list + ")");
-      }
-    }
-  }
-
-  const json* optional(const json& obj, const char* key) const {
-    const auto it = obj.find(key);
-    return it == obj.end() ? nullptr : &*it;
-  }
-  const json& required(const json& obj, const std::string& path, const char* key) const {
-    const json* v = optional(obj, key);
-    if (!v) fail(join(path, key), "required key is missing");
-    return *v;
-  }
-
-  std::string string(const json& v, const std::string& path) const {
-    if (!v.is_string()) fail(path, std::string("must be a string, found ") + type_name(v));
-    return v.get<std::string>();
-  }
-  double number(const json& v, const std::string& path) const {
-    if (!v.is_number()) fail(path, std::string("must be a number, found ") + type_name(v));
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) fail(path, "must be a finite number");
-    return d;
-  }
-  std::int64_t integer(const json& v, const std::string& path, std::int64_t lo, std::int64_t hi) const {
-    if (!v.is_number_integer()) fail(path, std::string("must be an integer, found ") + type_name(v));
-    if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
-      fail(path, "must lie in " + std::to_string(lo) + ".." + std::to_string(hi));
-    const auto i = v.get<std::int64_t>();
-    if (i < lo || i > hi) fail(path, "must lie in " + std::to_string(lo) + ".." + std::to_string(hi) + ", found " + std::to_string(i));
-    return i;
-  }
-  const json& array(const json& v, const std::string& path) const {
-    if (!v.is_array()) fail(path, std::string("must be an array, found ") + type_name(v));
-    return v;
-  }
+struct Reader : JsonReader {
   std::string segment_name(const json& v, const std::string& path) const {
     const std::string s = string(v, path);
     check_segment_name(s, file, path);
@@ -208,59 +140,6 @@ Operation read_operation(const Reader& r, const json& o, const std::string& path
          "unknown operation \"" + op + "\" (SIV knows grow, create_segment, set_label, set_colour, rename, set_parent, delete_segment)");
 }
 
-// Parses JSON text, refusing repeated keys (which JSON parsers silently collapse) with their path.
-json parse_strict(const std::string& text, const std::filesystem::path& file) {
-  struct Frame {
-    bool is_object = false;
-    std::set<std::string> keys;
-    std::string key;
-    long index = -1;
-  };
-  std::vector<Frame> frames;
-  auto path_of = [&]() {
-    std::string p;
-    for (const Frame& f : frames) {
-      if (f.is_object) p += (p.empty() ? "" : ".") + f.key;
-      else p += "[" + std::to_string(f.index) + "]";
-    }
-    return p;
-  };
-  const json::parser_callback_t callback = [&](int, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        if (!frames.empty() && !frames.back().is_object) ++frames.back().index;
-        frames.push_back({event == json::parse_event_t::object_start, {}, {}, -1});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames.pop_back();
-        break;
-      case json::parse_event_t::key: {
-        Frame& f = frames.back();
-        f.key = parsed.get<std::string>();
-        if (!f.keys.insert(f.key).second) throw InputError(file, path_of(), "key repeated");
-        break;
-      }
-      case json::parse_event_t::value:
-        if (!frames.empty() && !frames.back().is_object) ++frames.back().index;
-        break;
-    }
-    return true;
-  };
-  try {
-    return json::parse(text, callback);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    if (const auto close = what.find("] "); close != std::string::npos) what = what.substr(close + 2);
-    throw InputError(file, "", "not valid JSON: " + what);
-  } catch (const json::out_of_range& e) {
-    std::string what = e.what();
-    if (const auto close = what.find("] "); close != std::string::npos) what = what.substr(close + 2);
-    throw InputError(file, "", "not valid JSON: " + what);
-  }
-}
-
 // ---------------------------------------------------------------------------------------------------------
 // Writing helpers
 
@@ -346,12 +225,12 @@ std::string to_string(const Operation& op) { return operation_json(op).dump(); }
 void check_operation(const Operation& op, const std::filesystem::path& file, const std::string& where) {
   // The writer's view of the reader's rules: write the operation's JSON and read it back.
   const std::string text = operation_json(op).dump();
-  read_operation(Reader{file}, json::parse(text), where);
+  read_operation(Reader{{file}}, json::parse(text), where);
 }
 
 Session read_session(const std::filesystem::path& path) {
-  const json root = parse_strict(read_text_file(path), path);
-  const Reader r{path};
+  const json root = parse_json_strict(read_text_file(path), path);
+  const Reader r{{path}};
   r.expect_object(root, "");
   r.only_keys(root, "", {"format", "version", "volume", "segmentation", "operations", "camera", "style"});
 
