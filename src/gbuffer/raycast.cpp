@@ -1,4 +1,420 @@
+// Ray casting the G-buffers (thesis 6.1.1) with sub-voxel surfaces and empty-space skipping; see raycast.h.
+//
+// The stages: (1) which segment ids are drawn; (2) the drawn mask on the part of the grid that holds drawn
+// voxels (plus a margin), smoothed by a separable Gaussian; (3) a coarse grid of 8^3-voxel bricks that may
+// hold mask > 0; (4) per pixel, march the ray through occupied bricks, jump over empty ones, and bisect the
+// 0.5 crossing of the trilinear mask; (5) at the hit, the gradient gives the normal.
 #include "gbuffer/raycast.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "core/error.h"
+
+namespace siv {
+namespace {
+
+constexpr int kBrick = 8;             // brick edge, voxels
+constexpr float kEmpty = 1e-4f;       // mask values at or below this count as empty space
+constexpr int kTileRows = 8;          // rows per work item (fixed tiles: the result never depends on threads)
+constexpr int kBisections = 14;       // bisection steps: the crossing to step / 16384
+constexpr double kPeakSearchVoxels = 2;  // after a hit, look this far on for the mask's peak (coverage)
+
+// Integer voxel box [lo, hi] (inclusive).
+struct VoxelBox {
+  Eigen::Vector3i lo{0, 0, 0}, hi{-1, -1, -1};
+  bool empty() const { return (hi.array() < lo.array()).any(); }
+};
+
+// Per segment id: the interest label if the segment is drawn, else 0.
+std::vector<std::uint8_t> drawn_label_table(const Segmentation& seg, const std::vector<int>& drawn_labels) {
+  std::vector<std::uint8_t> table(65536, 0);
+  for (const Segment& s : seg.segments) {
+    const bool drawn = drawn_labels.empty() ||
+                       std::find(drawn_labels.begin(), drawn_labels.end(), s.interest_label) != drawn_labels.end();
+    if (drawn) table[s.id] = static_cast<std::uint8_t>(std::clamp(s.interest_label, 1, 255));
+  }
+  return table;
+}
+
+VoxelBox drawn_voxel_box(const Segmentation& seg, const std::vector<std::uint8_t>& table) {
+  const Size3 n = seg.labels.size();
+  VoxelBox box{{std::numeric_limits<int>::max(), std::numeric_limits<int>::max(), std::numeric_limits<int>::max()},
+               {-1, -1, -1}};
+  const auto labels = seg.labels.data();
+  std::size_t i = 0;
+  for (std::int64_t z = 0; z < n.z; ++z)
+    for (std::int64_t y = 0; y < n.y; ++y)
+      for (std::int64_t x = 0; x < n.x; ++x, ++i) {
+        if (!table[labels[i]]) continue;
+        const Eigen::Vector3i v(static_cast<int>(x), static_cast<int>(y), static_cast<int>(z));
+        box.lo = box.lo.cwiseMin(v);
+        box.hi = box.hi.cwiseMax(v);
+      }
+  if (box.hi.x() < 0) return {};
+  return box;
+}
+
+// One 1D Gaussian pass along `axis` of a float grid, in place (a row buffer per line).
+void blur_axis(Array3<float>& a, int axis, const std::vector<float>& kernel) {
+  const Size3 n = a.size();
+  const int r = static_cast<int>(kernel.size() / 2);
+  const std::int64_t len = axis == 0 ? n.x : axis == 1 ? n.y : n.z;
+  const std::int64_t stride = axis == 0 ? 1 : axis == 1 ? n.x : n.x * n.y;
+  const std::int64_t lines_a = axis == 0 ? n.y : n.x, lines_b = axis == 2 ? n.y : n.z;
+  std::vector<float> line(static_cast<std::size_t>(len));
+  auto data = a.data();
+  for (std::int64_t b = 0; b < lines_b; ++b)
+    for (std::int64_t l = 0; l < lines_a; ++l) {
+      const std::int64_t start = axis == 0 ? n.x * (l + n.y * b) : axis == 1 ? l + n.x * n.y * b : l + n.x * b;
+      for (std::int64_t i = 0; i < len; ++i) line[static_cast<std::size_t>(i)] = data[static_cast<std::size_t>(start + i * stride)];
+      for (std::int64_t i = 0; i < len; ++i) {
+        float s = 0;
+        for (int k = -r; k <= r; ++k) {
+          const std::int64_t j = std::clamp<std::int64_t>(i + k, 0, len - 1);
+          s += kernel[static_cast<std::size_t>(k + r)] * line[static_cast<std::size_t>(j)];
+        }
+        data[static_cast<std::size_t>(start + i * stride)] = s;
+      }
+    }
+}
+
+std::vector<float> gaussian_kernel(double sigma) {
+  if (sigma <= 0) return {1.0f};
+  const int r = static_cast<int>(std::ceil(3 * sigma));
+  std::vector<float> k(static_cast<std::size_t>(2 * r + 1));
+  double sum = 0;
+  for (int i = -r; i <= r; ++i) sum += k[static_cast<std::size_t>(i + r)] = static_cast<float>(std::exp(-0.5 * i * i / (sigma * sigma)));
+  for (float& v : k) v = static_cast<float>(v / sum);
+  return k;
+}
+
+// The drawn mask on a sub-grid: mask(i, j, k) for volume voxel lo + (i, j, k), 1 for drawn voxels, smoothed.
+struct MaskGrid {
+  Array3<float> mask;        // on the sub-grid
+  Array3<float> binary;      // unsmoothed (nearest mode only; empty otherwise)
+  Eigen::Vector3i lo{0, 0, 0};  // volume voxel of sub-grid voxel (0, 0, 0)
+  Eigen::Vector3i size{0, 0, 0};
+  // Brick occupancy: brick (bx, by, bz) covers sub-grid voxels [8 b, 8 b + 8).
+  Eigen::Vector3i bricks{0, 0, 0};
+  std::vector<std::uint8_t> occupied;
+  bool brick_occupied(const Eigen::Vector3i& b) const {
+    return occupied[static_cast<std::size_t>(b.x() + bricks.x() * (b.y() + bricks.y() * b.z()))] != 0;
+  }
+};
+
+MaskGrid build_mask(const Segmentation& seg, const std::vector<std::uint8_t>& table, const VoxelBox& drawn,
+                    const RaycastParams& params) {
+  const Size3 n = seg.labels.size();
+  const int margin = static_cast<int>(std::ceil(3 * params.mask_sigma_voxels)) + 2;
+  MaskGrid g;
+  g.lo = (drawn.lo.array() - margin).max(0);
+  const Eigen::Vector3i hi = (drawn.hi.array() + margin).min(Eigen::Array3i(static_cast<int>(n.x) - 1, static_cast<int>(n.y) - 1, static_cast<int>(n.z) - 1));
+  g.size = hi - g.lo + Eigen::Vector3i::Ones();
+  g.mask = Array3<float>(Size3{g.size.x(), g.size.y(), g.size.z()}, 0.0f);
+  for (int z = 0; z < g.size.z(); ++z)
+    for (int y = 0; y < g.size.y(); ++y)
+      for (int x = 0; x < g.size.x(); ++x)
+        g.mask(x, y, z) = table[seg.labels(x + g.lo.x(), y + g.lo.y(), z + g.lo.z())] ? 1.0f : 0.0f;
+  if (params.surface == SurfaceMode::Nearest) g.binary = g.mask;
+  const std::vector<float> kernel = gaussian_kernel(params.mask_sigma_voxels);
+  if (kernel.size() > 1)
+    for (int axis = 0; axis < 3; ++axis) blur_axis(g.mask, axis, kernel);
+
+  // Bricks that hold any mask above kEmpty, or whose neighbour voxel one step outside does (trilinear
+  // interpolation inside a brick reads one voxel beyond it).
+  g.bricks = (g.size.array() + kBrick - 1) / kBrick;
+  g.occupied.assign(static_cast<std::size_t>(g.bricks.prod()), 0);
+  for (int z = 0; z < g.size.z(); ++z)
+    for (int y = 0; y < g.size.y(); ++y)
+      for (int x = 0; x < g.size.x(); ++x) {
+        if (g.mask(x, y, z) <= kEmpty) continue;
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const Eigen::Vector3i v(x + dx, y + dy, z + dz);
+              if ((v.array() < 0).any() || (v.array() >= g.size.array()).any()) continue;
+              const Eigen::Vector3i b = v / kBrick;
+              g.occupied[static_cast<std::size_t>(b.x() + g.bricks.x() * (b.y() + g.bricks.y() * b.z()))] = 1;
+            }
+      }
+  return g;
+}
+
+// Trilinear volume value at continuous voxel position p (clamped).
+double volume_value(const Volume& volume, const Eigen::Vector3d& p) {
+  return visit_voxels(volume, [&](const auto& a) -> double {
+    const Size3 n = a.size();
+    const double px = std::clamp(p.x(), 0.0, static_cast<double>(n.x - 1));
+    const double py = std::clamp(p.y(), 0.0, static_cast<double>(n.y - 1));
+    const double pz = std::clamp(p.z(), 0.0, static_cast<double>(n.z - 1));
+    const auto x0 = static_cast<std::int64_t>(std::floor(px)), y0 = static_cast<std::int64_t>(std::floor(py)),
+               z0 = static_cast<std::int64_t>(std::floor(pz));
+    const std::int64_t x1 = std::min(x0 + 1, n.x - 1), y1 = std::min(y0 + 1, n.y - 1), z1 = std::min(z0 + 1, n.z - 1);
+    const double fx = px - static_cast<double>(x0), fy = py - static_cast<double>(y0), fz = pz - static_cast<double>(z0);
+    const auto v = [&](std::int64_t x, std::int64_t y, std::int64_t z) { return static_cast<double>(a(x, y, z)); };
+    const double c00 = v(x0, y0, z0) * (1 - fx) + v(x1, y0, z0) * fx, c10 = v(x0, y1, z0) * (1 - fx) + v(x1, y1, z0) * fx;
+    const double c01 = v(x0, y0, z1) * (1 - fx) + v(x1, y0, z1) * fx, c11 = v(x0, y1, z1) * (1 - fx) + v(x1, y1, z1) * fx;
+    return (c00 * (1 - fy) + c10 * fy) * (1 - fz) + (c01 * (1 - fy) + c11 * fy) * fz;
+  });
+}
+
+// The volume's values on the mask's sub-grid as floats (for NormalSource::Volume gradients).
+Array3<float> volume_on_subgrid(const Volume& volume, const MaskGrid& g) {
+  Array3<float> out(Size3{g.size.x(), g.size.y(), g.size.z()});
+  visit_voxels(volume, [&](const auto& a) {
+    for (int z = 0; z < g.size.z(); ++z)
+      for (int y = 0; y < g.size.y(); ++y)
+        for (int x = 0; x < g.size.x(); ++x) out(x, y, z) = static_cast<float>(a(x + g.lo.x(), y + g.lo.y(), z + g.lo.z()));
+  });
+  return out;
+}
+
+// The ray's parameter interval inside the axis-aligned box [lo, hi] (voxel space; t in the ray's units).
+bool clip_to_box(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                 double& t0, double& t1) {
+  t0 = 0;
+  t1 = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-300) {
+      if (o[a] < lo[a] || o[a] > hi[a]) return false;
+      continue;
+    }
+    double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t0 <= t1;
+}
+
+struct Caster {
+  const Volume& volume;
+  const Segmentation& seg;
+  const Camera& camera;
+  const RaycastParams& params;
+  const std::vector<std::uint8_t>& table;
+  const MaskGrid& grid;
+  const Array3<float>* volume_field;  // sub-grid values, for NormalSource::Volume
+  Eigen::Affine3d voxel_from_world;
+  Eigen::Matrix3d world_from_axis;   // direction matrix: gradients along i, j, k (per mm) to world
+  Eigen::Vector3d spacing;
+  double step_mm;
+  bool nearest;
+
+  // Mask value at sub-grid position q (continuous, voxel centres at integers).
+  float mask_at(const Eigen::Vector3d& q) const {
+    if (nearest) {
+      const Eigen::Vector3i v = q.array().round().cast<int>();
+      if ((v.array() < 0).any() || (v.array() >= grid.size.array()).any()) return 0;
+      return grid.binary(v.x(), v.y(), v.z());
+    }
+    if ((q.array() < -0.5).any() || (q.array() > grid.size.cast<double>().array() - 0.5).any()) return 0;
+    return trilinear(grid.mask, q);
+  }
+
+  bool brick_empty(const Eigen::Vector3d& q, Eigen::Vector3i& brick) const {
+    const Eigen::Vector3i v = q.array().round().cast<int>().max(0).min(grid.size.array() - 1);
+    brick = v / kBrick;
+    return !grid.brick_occupied(brick);
+  }
+
+  void cast(int px, int py, GBuffers& out) const {
+    const Ray ray = camera_ray(camera, px + 0.5, py + 0.5);
+    // The ray in sub-grid voxel coordinates: q(t) = qo + t qd, t in mm along the world ray.
+    const Eigen::Vector3d lo_offset = grid.lo.cast<double>();
+    const Eigen::Vector3d qo = voxel_from_world * ray.origin_mm - lo_offset;
+    const Eigen::Vector3d qd = voxel_from_world.linear() * ray.direction;
+    double t0 = 0, t1 = 0;
+    const Eigen::Vector3d box_lo = Eigen::Vector3d::Constant(-0.5);
+    Eigen::Vector3d box_hi = grid.size.cast<double>() - Eigen::Vector3d::Constant(0.5);
+    if (!params.skip_empty_space) {  // the whole volume's box, sampled everywhere
+      const Size3 n = seg.labels.size();
+      const Eigen::Vector3d full_lo = box_lo - lo_offset;
+      const Eigen::Vector3d full_hi = Eigen::Vector3d(static_cast<double>(n.x), static_cast<double>(n.y), static_cast<double>(n.z)) - Eigen::Vector3d::Constant(0.5) - lo_offset;
+      if (!clip_to_box(qo, qd, full_lo, full_hi, t0, t1)) return;
+    } else if (!clip_to_box(qo, qd, box_lo, box_hi, t0, t1)) {
+      return;
+    }
+
+    float peak = 0;
+    double t = t0, t_prev = t0;
+    float m_prev = 0;
+    bool hit = false;
+    while (t <= t1) {
+      const Eigen::Vector3d q = qo + t * qd;
+      if (params.skip_empty_space) {
+        Eigen::Vector3i b;
+        if (brick_empty(q, b)) {
+          // Jump to where the ray leaves this brick.
+          const Eigen::Vector3d blo = (b * kBrick).cast<double>() - Eigen::Vector3d::Constant(0.5);
+          const Eigen::Vector3d bhi = blo + Eigen::Vector3d::Constant(kBrick);
+          double e0 = 0, e1 = 0;
+          if (clip_to_box(qo + t * qd, qd, blo, bhi, e0, e1)) t += e1;
+          t += 1e-6 * step_mm;
+          t_prev = t;
+          m_prev = 0;
+          continue;
+        }
+      }
+      const float m = mask_at(q);
+      peak = std::max(peak, m);
+      if (m >= 0.5f) {
+        hit = true;
+        break;
+      }
+      t_prev = t;
+      m_prev = m;
+      t += step_mm;
+    }
+    if (!hit) {
+      out.coverage(px, py) = peak;
+      return;
+    }
+
+    // Refine: bisect the 0.5 crossing between t_prev (outside) and t (inside). A ray that starts inside
+    // (the surface is cut by the volume's edge) keeps its entry point.
+    double t_hit = t;
+    if (!nearest && t > t0 && m_prev < 0.5f) {
+      double a = t_prev, b = t;
+      for (int i = 0; i < kBisections; ++i) {
+        const double c = 0.5 * (a + b);
+        (mask_at(qo + c * qd) >= 0.5f ? b : a) = c;
+      }
+      t_hit = 0.5 * (a + b);
+    }
+    // Coverage: the mask's peak a little further on, so the silhouette field is smooth across the edge.
+    const double peak_end = t + kPeakSearchVoxels * step_mm / params.step_voxels;
+    for (double s = t; s <= std::min(peak_end, t1); s += step_mm) peak = std::max(peak, mask_at(qo + s * qd));
+
+    const Eigen::Vector3d q = qo + t_hit * qd;
+    const Eigen::Vector3d p_world = ray.origin_mm + t_hit * ray.direction;
+
+    // The segment at the hit: the drawn voxel nearest to it among the cell's eight corners.
+    std::uint16_t segment = 0;
+    double best = std::numeric_limits<double>::infinity();
+    const Eigen::Vector3d pv = q + lo_offset;
+    const Eigen::Vector3i base = pv.array().floor().cast<int>();
+    const Size3 n = seg.labels.size();
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3i v = base + Eigen::Vector3i(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+      if (v.x() < 0 || v.y() < 0 || v.z() < 0 || v.x() >= n.x || v.y() >= n.y || v.z() >= n.z) continue;
+      const std::uint16_t id = seg.labels(v.x(), v.y(), v.z());
+      if (!table[id]) continue;
+      const double d = (v.cast<double>() - pv).squaredNorm();
+      if (d < best) best = d, segment = id;
+    }
+    if (segment == 0) {  // the smoothed surface can lie just beyond the cell's voxels: look one voxel wider
+      for (int dz = -1; dz <= 2; ++dz)
+        for (int dy = -1; dy <= 2; ++dy)
+          for (int dx = -1; dx <= 2; ++dx) {
+            const Eigen::Vector3i v = base + Eigen::Vector3i(dx, dy, dz);
+            if (v.x() < 0 || v.y() < 0 || v.z() < 0 || v.x() >= n.x || v.y() >= n.y || v.z() >= n.z) continue;
+            const std::uint16_t id = seg.labels(v.x(), v.y(), v.z());
+            if (!table[id]) continue;
+            const double d = (v.cast<double>() - pv).squaredNorm();
+            if (d < best) best = d, segment = id;
+          }
+    }
+    if (segment == 0) {  // no drawn voxel near the crossing: count it as a miss
+      out.coverage(px, py) = std::min(peak, 0.499f);
+      return;
+    }
+
+    // The normal: outward, from the mask's gradient (or the volume's, oriented by the mask's).
+    const Eigen::Vector3d g_mask = world_from_axis * gradient_at(grid.mask, spacing, q, params.gradient);
+    Eigen::Vector3d normal = -g_mask;
+    if (params.normals == NormalSource::Volume) {
+      const Eigen::Vector3d g_vol = world_from_axis * gradient_at(*volume_field, spacing, q, params.gradient);
+      const Eigen::Vector3d outward = g_mask.squaredNorm() > 0 ? Eigen::Vector3d(-g_mask) : Eigen::Vector3d(-ray.direction);
+      normal = g_vol.dot(outward) >= 0 ? g_vol : Eigen::Vector3d(-g_vol);
+    }
+    if (!(normal.squaredNorm() > 1e-20)) normal = -ray.direction;
+
+    out.depth_mm(px, py) = static_cast<float>(t_hit);
+    out.normal(px, py) = normal.normalized().cast<float>();
+    out.world_mm(px, py) = p_world.cast<float>();
+    out.label(px, py) = table[segment];
+    out.segment(px, py) = segment;
+    out.value(px, py) = static_cast<float>(volume_value(volume, pv));
+    out.coverage(px, py) = std::max(peak, 0.5f);
+  }
+};
+
+}  // namespace
+
+std::optional<WorldBox> drawn_world_box(const Segmentation& segmentation, const std::vector<int>& drawn_labels) {
+  const VoxelBox box = drawn_voxel_box(segmentation, drawn_label_table(segmentation, drawn_labels));
+  if (box.empty()) return std::nullopt;
+  const Eigen::Affine3d world_from_voxel_ = world_from_voxel(segmentation);
+  WorldBox w{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
+             Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity())};
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d v((c & 1) ? box.hi.x() + 0.5 : box.lo.x() - 0.5, (c & 2) ? box.hi.y() + 0.5 : box.lo.y() - 0.5,
+                            (c & 4) ? box.hi.z() + 0.5 : box.lo.z() - 0.5);
+    const Eigen::Vector3d p = world_from_voxel_ * v;
+    w.lo_mm = w.lo_mm.cwiseMin(p);
+    w.hi_mm = w.hi_mm.cwiseMax(p);
+  }
+  return w;
+}
+
+GBuffers raycast(const Volume& volume, const Segmentation& segmentation, const Camera& camera, const RaycastParams& params) {
+  check_raycast_params(params);
+  check_camera(camera);
+  check_matches(segmentation, volume, {});
+  GBuffers out = make_empty_gbuffers(camera.width_px, camera.height_px);
+  const std::vector<std::uint8_t> table = drawn_label_table(segmentation, params.drawn_labels);
+  const VoxelBox drawn = drawn_voxel_box(segmentation, table);
+  if (drawn.empty()) {
+    if (params.progress) params.progress(1.0);
+    return out;
+  }
+  const MaskGrid grid = build_mask(segmentation, table, drawn, params);
+  Array3<float> volume_field;
+  if (params.normals == NormalSource::Volume) volume_field = volume_on_subgrid(volume, grid);
+
+  const Caster caster{volume,
+                      segmentation,
+                      camera,
+                      params,
+                      table,
+                      grid,
+                      &volume_field,
+                      volume.world_from_voxel().inverse(),
+                      volume.direction,
+                      volume.spacing_mm,
+                      params.step_voxels * volume.spacing_mm.minCoeff(),
+                      params.surface == SurfaceMode::Nearest};
+
+  // Rows in fixed tiles, taken by every thread from a shared counter; the calling thread reports progress.
+  const int tiles = (camera.height_px + kTileRows - 1) / kTileRows;
+  std::atomic<int> next{0}, done{0};
+  const auto run_tile = [&](int tile) {
+    const int y_end = std::min(camera.height_px, (tile + 1) * kTileRows);
+    for (int y = tile * kTileRows; y < y_end; ++y)
+      for (int x = 0; x < camera.width_px; ++x) caster.cast(x, y, out);
+    done.fetch_add(1);
+  };
+  const int threads = params.threads > 0 ? params.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i)
+    pool.emplace_back([&] {
+      for (int tile; (tile = next.fetch_add(1)) < tiles;) run_tile(tile);
+    });
+  for (int tile; (tile = next.fetch_add(1)) < tiles;) {
+    run_tile(tile);
+    if (params.progress) params.progress(static_cast<double>(done.load()) / tiles);
+  }
+  for (std::thread& t : pool) t.join();
+  if (params.progress) params.progress(1.0);
+  return out;
+}
+
+}  // namespace siv
 
 #include "core/checks.h"
 
