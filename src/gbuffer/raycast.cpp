@@ -96,6 +96,7 @@ std::vector<float> gaussian_kernel(double sigma) {
 struct MaskGrid {
   Array3<float> mask;        // on the sub-grid
   Array3<float> binary;      // unsmoothed (nearest mode only; empty otherwise)
+  Array3<float> for_normals;  // smoothed by normal_sigma_voxels (empty when that equals the mask's sigma)
   Eigen::Vector3i lo{0, 0, 0};  // volume voxel of sub-grid voxel (0, 0, 0)
   Eigen::Vector3i size{0, 0, 0};
   // Brick occupancy: brick (bx, by, bz) covers sub-grid voxels [8 b, 8 b + 8).
@@ -109,7 +110,7 @@ struct MaskGrid {
 MaskGrid build_mask(const Segmentation& seg, const std::vector<std::uint8_t>& table, const VoxelBox& drawn,
                     const RaycastParams& params) {
   const Size3 n = seg.labels.size();
-  const int margin = static_cast<int>(std::ceil(3 * params.mask_sigma_voxels)) + 2;
+  const int margin = static_cast<int>(std::ceil(3 * std::max(params.mask_sigma_voxels, params.normal_sigma_voxels))) + 2;
   MaskGrid g;
   g.lo = (drawn.lo.array() - margin).max(0);
   const Eigen::Vector3i hi = (drawn.hi.array() + margin).min(Eigen::Array3i(static_cast<int>(n.x) - 1, static_cast<int>(n.y) - 1, static_cast<int>(n.z) - 1));
@@ -120,6 +121,12 @@ MaskGrid build_mask(const Segmentation& seg, const std::vector<std::uint8_t>& ta
       for (int x = 0; x < g.size.x(); ++x)
         g.mask(x, y, z) = table[seg.labels(x + g.lo.x(), y + g.lo.y(), z + g.lo.z())] ? 1.0f : 0.0f;
   if (params.surface == SurfaceMode::Nearest) g.binary = g.mask;
+  if (params.normal_sigma_voxels != params.mask_sigma_voxels) {
+    g.for_normals = g.mask;
+    const std::vector<float> kernel = gaussian_kernel(params.normal_sigma_voxels);
+    if (kernel.size() > 1)
+      for (int axis = 0; axis < 3; ++axis) blur_axis(g.for_normals, axis, kernel);
+  }
   const std::vector<float> kernel = gaussian_kernel(params.mask_sigma_voxels);
   if (kernel.size() > 1)
     for (int axis = 0; axis < 3; ++axis) blur_axis(g.mask, axis, kernel);
@@ -325,7 +332,8 @@ struct Caster {
     }
 
     // The normal: outward, from the mask's gradient (or the volume's, oriented by the mask's).
-    const Eigen::Vector3d g_mask = world_from_axis * gradient_at(grid.mask, spacing, q, params.gradient);
+    const Array3<float>& normal_field = grid.for_normals.empty() ? grid.mask : grid.for_normals;
+    const Eigen::Vector3d g_mask = world_from_axis * gradient_at(normal_field, spacing, q, params.gradient);
     Eigen::Vector3d normal = -g_mask;
     if (params.normals == NormalSource::Volume) {
       const Eigen::Vector3d g_vol = world_from_axis * gradient_at(*volume_field, spacing, q, params.gradient);
@@ -424,6 +432,7 @@ void check_raycast_params(const RaycastParams& p, const std::filesystem::path& f
   for (std::size_t i = 0; i < p.drawn_labels.size(); ++i)
     require_int_in(p.drawn_labels[i], 1, 255, file, where + ".drawn_labels[" + std::to_string(i) + "]");
   require_in(p.mask_sigma_voxels, 0, 3, file, where + ".mask_sigma_voxels");
+  require_in(p.normal_sigma_voxels, 0, 4, file, where + ".normal_sigma_voxels");
   require_above(p.step_voxels, 0, 1, file, where + ".step_voxels");
   require_int_in(p.threads, 0, 1024, file, where + ".threads");
 }

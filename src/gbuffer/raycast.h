@@ -40,6 +40,8 @@ struct RaycastParams {
   std::vector<int> drawn_labels;               // interest labels whose segments stop rays; empty = all
   SurfaceMode surface = SurfaceMode::Subvoxel;
   double mask_sigma_voxels = 0.6;              // Gaussian smoothing of the mask before interpolation, voxels; 0..3
+  double normal_sigma_voxels = 1.2;            // smoothing of the mask whose gradient gives normals, voxels; 0..4
+                                               // (wider than the surface's: terraces of coarse slices vanish)
   double step_voxels = 0.5;                    // march step, in voxels of the finest axis; (0, 1]
   GradientMethod gradient = GradientMethod::Regression;
   NormalSource normals = NormalSource::Mask;
