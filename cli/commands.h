@@ -13,5 +13,6 @@ using Action = std::function<int()>;
 void add_info_command(CLI::App& app, Action& action);
 void add_convert_command(CLI::App& app, Action& action);
 void add_segment_command(CLI::App& app, Action& action);
+void add_render_command(CLI::App& app, Action& action);  // render and demo
 
 }  // namespace siv::cli

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <map>
 
+#include "cli_files.h"
 #include "commands.h"
 #include "core/error.h"
 #include "io/itksnap_labels.h"
@@ -142,20 +143,11 @@ std::vector<Operation> command_line_operations(CLI::App& cmd, const SegmentArgs&
   return ops;
 }
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 std::filesystem::path description_path(const std::filesystem::path& labelmap) {
   std::string s = labelmap.string();
   for (const char* ext : {".nii.gz", ".nrrd", ".nii", ".nhdr", ".mha"})
     if (ends_with(to_lower(s), ext)) return s.substr(0, s.size() - std::string(ext).size()) + "_labels.txt";
   return s + "_labels.txt";
-}
-
-void refuse_overwrite(const std::filesystem::path& p, bool force) {
-  std::error_code ec;
-  if (!force && std::filesystem::exists(p, ec)) throw InputError(p, "", "already exists; pass --force to overwrite it");
 }
 
 int run_segment(CLI::App& cmd, const SegmentArgs& a) {
@@ -179,9 +171,7 @@ int run_segment(CLI::App& cmd, const SegmentArgs& a) {
   Segmentation seg = make_segmentation(volume);
   if (!a.start.empty()) {
     // Continue from an existing segmentation: it must lie on the volume's grid.
-    const std::string name = to_lower(a.start);
-    seg = ends_with(name, ".nrrd") ? read_seg_nrrd(a.start) : read_labelmap(a.start);
-    check_matches(seg, volume, a.start);
+    seg = read_segmentation_file(a.start, volume);
   }
   set_label_count(seg, a.label_count);
 

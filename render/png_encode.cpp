@@ -1,4 +1,4 @@
-// Greyscale PNG encoding with libpng, into memory, with a pHYs chunk.
+// Greyscale and RGB PNG encoding with libpng, into memory, with a pHYs chunk.
 #include "render/png_encode.h"
 
 #include <png.h>
@@ -22,10 +22,12 @@ void on_warning(png_structp, png_const_charp) {}
 
 }  // namespace
 
-std::vector<std::byte> encode_grey_png(std::span<const std::uint8_t> grey, int width, int height,
-                                       std::ptrdiff_t stride, double dpi) {
-  if (width <= 0 || height <= 0 || stride < width ||
-      grey.size() < static_cast<std::size_t>(stride) * static_cast<std::size_t>(height - 1) + static_cast<std::size_t>(width))
+namespace {
+
+std::vector<std::byte> encode_png(std::span<const std::uint8_t> grey, int width, int height, std::ptrdiff_t stride,
+                                  double dpi, int channels) {
+  if (width <= 0 || height <= 0 || stride < width * channels ||
+      grey.size() < static_cast<std::size_t>(stride) * static_cast<std::size_t>(height - 1) + static_cast<std::size_t>(width * channels))
     throw Error("PNG encoder: bad image size");
   std::vector<std::byte> out;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, on_error, on_warning);
@@ -34,7 +36,8 @@ std::vector<std::byte> encode_grey_png(std::span<const std::uint8_t> grey, int w
   try {
     if (!info) throw Error("PNG encoder: out of memory");
     png_set_write_fn(png, &out, on_write, on_flush);
-    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_GRAY,
+    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+                 channels == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     const auto ppm = static_cast<png_uint_32>(std::lround(dpi / 0.0254));
     png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
@@ -48,6 +51,18 @@ std::vector<std::byte> encode_grey_png(std::span<const std::uint8_t> grey, int w
   }
   png_destroy_write_struct(&png, &info);
   return out;
+}
+
+}  // namespace
+
+std::vector<std::byte> encode_grey_png(std::span<const std::uint8_t> grey, int width, int height,
+                                       std::ptrdiff_t stride, double dpi) {
+  return encode_png(grey, width, height, stride, dpi, 1);
+}
+
+std::vector<std::byte> encode_rgb_png(std::span<const std::uint8_t> rgb, int width, int height, std::ptrdiff_t stride,
+                                      double dpi) {
+  return encode_png(rgb, width, height, stride, dpi, 3);
 }
 
 }  // namespace siv::render

@@ -38,6 +38,7 @@ add_library(siv_core STATIC
   npr/silhouette.cpp
   npr/shading.cpp
   style/style.cpp
+  illustrate/illustrate.cpp
 )
 target_include_directories(siv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(siv_core

@@ -1,0 +1,38 @@
+#include "cli_files.h"
+
+#include <cstdlib>
+#include <fstream>
+
+#include "core/error.h"
+#include "io/itksnap_labels.h"
+#include "io/seg_nrrd.h"
+#include "io/text_fields.h"
+
+namespace siv::cli {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void refuse_overwrite(const std::filesystem::path& p, bool force) {
+  std::error_code ec;
+  if (!force && std::filesystem::exists(p, ec)) throw InputError(p, "", "already exists; pass --force to overwrite it");
+}
+
+Segmentation read_segmentation_file(const std::filesystem::path& path, const Volume& volume) {
+  const std::string name = to_lower(path.string());
+  const Segmentation seg = ends_with(name, ".nrrd") ? read_seg_nrrd(path) : read_labelmap(path);
+  return place_on_volume_grid(seg, volume, path);
+}
+
+std::vector<std::filesystem::path> preset_dirs() {
+  std::vector<std::filesystem::path> dirs;
+  if (const char* env = std::getenv("SIV_PRESETS"); env && *env) dirs.emplace_back(env);
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back(exe.parent_path().parent_path() / "share" / "siv" / "presets");
+  dirs.emplace_back(SIV_SOURCE_SHARE_DIR "/presets");
+  return dirs;
+}
+
+}  // namespace siv::cli

@@ -1,0 +1,100 @@
+#include "illustrate/illustrate.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "npr/shading.h"
+
+namespace siv {
+
+PixelExtent gbuffer_size(const Style& style) {
+  const double w = style.page.width_mm - 2 * style.page.margin_mm, h = style.page.height_mm - 2 * style.page.margin_mm;
+  const int n = style.gbuffer.size_px;
+  if (w >= h) return {n, std::max(1, static_cast<int>(std::lround(n * h / w)))};
+  return {std::max(1, static_cast<int>(std::lround(n * w / h))), n};
+}
+
+Camera default_camera(const Volume& volume, const Segmentation& segmentation, const Style& style, ViewPreset view) {
+  const PixelExtent size = gbuffer_size(style);
+  std::optional<WorldBox> box = drawn_world_box(segmentation, style.drawn_labels(segmentation.label_count));
+  if (!box) {
+    // Nothing drawn: frame the volume itself.
+    const Eigen::Affine3d world_from_voxel_ = volume.world_from_voxel();
+    const Size3 n = volume.size();
+    WorldBox w{Eigen::Vector3d::Constant(1e300), Eigen::Vector3d::Constant(-1e300)};
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d v((c & 1) ? n.x - 0.5 : -0.5, (c & 2) ? n.y - 0.5 : -0.5, (c & 4) ? n.z - 0.5 : -0.5);
+      const Eigen::Vector3d p = world_from_voxel_ * v;
+      w.lo_mm = w.lo_mm.cwiseMin(p);
+      w.hi_mm = w.hi_mm.cwiseMax(p);
+    }
+    box = w;
+  }
+  return frame_box(box->lo_mm, box->hi_mm, view_rotation(view), Projection::Orthographic, size.width_px, size.height_px, 0.03);
+}
+
+Affine2 page_from_image(const Style& style, int width_px, int height_px) {
+  const double area_w = style.page.width_mm - 2 * style.page.margin_mm, area_h = style.page.height_mm - 2 * style.page.margin_mm;
+  const double s = std::min(area_w / width_px, area_h / height_px);
+  const double x0 = 0.5 * (style.page.width_mm - s * width_px), y0 = 0.5 * (style.page.height_mm - s * height_px);
+  return Affine2{s, 0, 0, s, x0, y0};
+}
+
+std::string layer_name(const Style& style, int label, const std::string& technique) {
+  const LabelStyle ls = style.label_style(label);
+  return (ls.name.empty() ? "label " + std::to_string(label) : ls.name) + "/" + technique;
+}
+
+Illustration illustrate(const Volume& volume, const Segmentation& segmentation, const Camera& camera, const Style& style,
+                        const StageProgressFn& progress) {
+  const auto report = [&](const char* stage, double f) {
+    if (progress) progress(stage, f);
+  };
+  Illustration out;
+  out.camera = camera;
+  const std::vector<int> drawn = style.drawn_labels(segmentation.label_count);
+
+  // G-buffers: only drawn labels stop rays.
+  RaycastParams rp;
+  rp.drawn_labels = drawn;
+  rp.surface = style.gbuffer.surface;
+  rp.mask_sigma_voxels = style.gbuffer.mask_sigma_voxels;
+  rp.step_voxels = style.gbuffer.step_voxels;
+  rp.gradient = style.gbuffer.gradient;
+  rp.normals = style.gbuffer.normals;
+  rp.progress = [&](double f) { report("ray casting", f); };
+  if (drawn.empty()) {
+    out.gbuffers = make_empty_gbuffers(camera.width_px, camera.height_px);
+  } else {
+    out.gbuffers = raycast(volume, segmentation, camera, rp);
+  }
+
+  // The light map; its blur is set on the page in mm, so it keeps its look at any G-buffer size.
+  out.drawing.page_from_image = page_from_image(style, camera.width_px, camera.height_px);
+  const double page_mm_per_px = out.drawing.page_from_image.xx;
+  LightParams light = style.light;
+  light.blur_sigma_px = std::min(64.0, style.light_blur_sigma_mm / page_mm_per_px);
+  report("lighting", 0);
+  out.light = compute_light_map(out.gbuffers, camera, light);
+  report("lighting", 1);
+
+  // The page and each drawn label's techniques.
+  out.drawing.width_mm = style.page.width_mm;
+  out.drawing.height_mm = style.page.height_mm;
+  out.drawing.polarity = style.background;
+  for (std::size_t i = 0; i < drawn.size(); ++i) {
+    const int label = drawn[i];
+    const LabelStyle ls = style.label_style(label);
+    if (ls.shading) {
+      const std::string name = layer_name(style, label, "shading");
+      const auto l8 = static_cast<std::uint8_t>(label);
+      out.techniques.push_back({name, shading_image(out.gbuffers, out.light, l8, *ls.shading, style.shading)});
+      Layer layer = shading_layer(out.gbuffers, out.light, l8, *ls.shading, style.shading, name);
+      if (layer.raster) out.drawing.layers.push_back(std::move(layer));
+    }
+    report("techniques", static_cast<double>(i + 1) / static_cast<double>(drawn.size()));
+  }
+  return out;
+}
+
+}  // namespace siv

@@ -1,0 +1,60 @@
+// The illustration pipeline (DESIGN.md "Data flow"): camera -> G-buffers -> light map -> each drawn label's
+// techniques -> one Drawing on the style's page. Each stage is a call of its own; this file only wires them
+// and keeps the intermediate images (the thesis's dialogs) for --dump-buffers and the viewer.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "camera/camera.h"
+#include "drawing/drawing.h"
+#include "gbuffer/gbuffers.h"
+#include "gbuffer/raycast.h"
+#include "light/light_map.h"
+#include "segment/segmentation.h"
+#include "style/style.h"
+#include "volume/volume.h"
+
+namespace siv {
+
+// The G-buffer size for a style: the longer side gbuffer.size_px, the shorter one following the aspect of
+// the page's drawing area (page minus margins).
+struct PixelExtent {
+  int width_px = 0, height_px = 0;
+};
+PixelExtent gbuffer_size(const Style& style);
+
+// The camera a style gets when the user names only a view: framing the drawn segments' box (or the whole
+// volume when nothing is drawn) at gbuffer_size(style), orthographic.
+Camera default_camera(const Volume& volume, const Segmentation& segmentation, const Style& style,
+                      ViewPreset view = ViewPreset::Anterior);
+
+// page mm from image px: the image fitted inside the page's drawing area, centred, aspect kept.
+Affine2 page_from_image(const Style& style, int width_px, int height_px);
+
+// One technique's own image, as the thesis's dialogs show it (ink 0..1, G-buffer px).
+struct TechniqueImage {
+  std::string name;  // the layer's name ("skull/shading")
+  Image<float> ink;
+};
+
+struct Illustration {
+  Camera camera;
+  GBuffers gbuffers;
+  LightMap light;
+  std::vector<TechniqueImage> techniques;
+  Drawing drawing;
+};
+
+// Progress of the whole pipeline, 0..1, with the stage's name ("ray casting", "lighting", "shading").
+using StageProgressFn = std::function<void(const std::string& stage, double fraction)>;
+
+// Runs the pipeline. The segmentation must match the volume. Throws InputError for bad parameters.
+Illustration illustrate(const Volume& volume, const Segmentation& segmentation, const Camera& camera,
+                        const Style& style, const StageProgressFn& progress = {});
+
+// The layer name of a label's technique: "<label name>/<technique>", the label's name from the style or
+// else "label N".
+std::string layer_name(const Style& style, int label, const std::string& technique);
+
+}  // namespace siv
