@@ -40,11 +40,15 @@ struct GBufferStyle {
 
 // The techniques of one interest label. In the file a technique is an object of its parameters, or false
 // (off). A label entry overrides "default" technique by technique; "draw": false leaves the label out.
+// A "labels.N" entry can also leave a technique out, to inherit the default's: inherits_shading says so
+// (and shading is then nullopt). label_style() returns merged styles, whose inherits_* are always false.
+// "draw" is not inherited: it belongs to the entry it is written in (absent = true).
 struct LabelStyle {
-  std::string name;  // for layer names ("skull/shading"); empty = "label N"
+  std::string name;  // for layer names ("skull/shading"); empty = "label N"; always empty in "labels.default"
   bool draw = true;
   std::optional<ShadingLabelParams> shading;
-  bool is_drawn() const { return draw && shading.has_value(); }
+  bool inherits_shading = false;  // "labels.N" only: "shading" was absent, take the default's
+  bool is_drawn() const { return draw && shading.has_value(); }  // meaningful on label_style()'s result
   friend bool operator==(const LabelStyle&, const LabelStyle&) = default;
 };
 
@@ -58,7 +62,8 @@ struct Style {
   std::optional<LabelStyle> default_label;  // "labels.default": for every label not listed
   std::map<int, LabelStyle> labels;         // "labels.N", N in 1..255
 
-  // The label's effective style: its entry merged over the default, or the default, or not drawn.
+  // The label's effective style: its entry merged over the default, or the default, or not drawn
+  // (draw false, no technique). Labels outside 1..255 are never drawn.
   LabelStyle label_style(int label) const;
   // The labels 1..label_count that have at least one technique.
   std::vector<int> drawn_labels(int label_count) const;
