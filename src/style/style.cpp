@@ -1,1 +1,497 @@
+// Style files (JSON): strict reading (every error names the file and the key path, unknown keys refused),
+// writing every key, merging a label's entry over "labels.default", and finding presets by name.
 #include "style/style.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <utility>
+
+#include "core/checks.h"
+#include "core/error.h"
+#include "io/file_io.h"
+
+namespace siv {
+namespace {
+
+using json = nlohmann::json;
+
+constexpr const char* kFormat = "siv-style";
+constexpr int kVersion = 1;
+constexpr int kMaxLabel = 255;
+
+// ---------------------------------------------------------------------------------------------------------
+// Reading helpers: every failure names the file and the key path.
+
+struct Reader {
+  const std::filesystem::path& file;
+
+  [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+    throw InputError(file, path, message);
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  static const char* type_name(const json& v) {
+    switch (v.type()) {
+      case json::value_t::null:
+        return "null";
+      case json::value_t::object:
+        return "an object";
+      case json::value_t::array:
+        return "an array";
+      case json::value_t::string:
+        return "a string";
+      case json::value_t::boolean:
+        return "a boolean";
+      case json::value_t::number_integer:
+      case json::value_t::number_unsigned:
+        return "an integer";
+      case json::value_t::number_float:
+        return "a number";
+      default:
+        return "something else";
+    }
+  }
+
+  static std::string quoted_list(std::initializer_list<const char*> names) {
+    std::string list;
+    for (const char* n : names) list += (list.empty() ? "\"" : ", \"") + std::string(n) + "\"";
+    return list;
+  }
+
+  void expect_object(const json& v, const std::string& path) const {
+    if (!v.is_object()) fail(path, std::string("must be an object, found ") + type_name(v));
+  }
+
+  // Refuses keys outside `allowed`, naming the full key path and the keys allowed there.
+  void only_keys(const json& obj, const std::string& path, std::initializer_list<const char*> allowed) const {
+    for (const auto& item : obj.items()) {
+      const bool known =
+          std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return item.key() == a; });
+      if (!known) {
+        std::string list;
+        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(join(path, item.key()), "unknown key (allowed here: " + list + ")");
+      }
+    }
+  }
+
+  static const json* optional(const json& obj, const char* key) {
+    const auto it = obj.find(key);
+    return it == obj.end() ? nullptr : &*it;
+  }
+
+  std::string string(const json& v, const std::string& path) const {
+    if (!v.is_string()) fail(path, std::string("must be a string, found ") + type_name(v));
+    return v.get<std::string>();
+  }
+  bool boolean(const json& v, const std::string& path) const {
+    if (!v.is_boolean()) fail(path, std::string("must be true or false, found ") + type_name(v));
+    return v.get<bool>();
+  }
+  double number(const json& v, const std::string& path) const {
+    if (!v.is_number()) fail(path, std::string("must be a number, found ") + type_name(v));
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) fail(path, "must be a finite number (1e999 and the like overflow to infinity)");
+    return d;
+  }
+  // An integer in lo..hi; a number with a fraction or exponent (1024.0, 1e3) is refused.
+  long long integer(const json& v, const std::string& path, long long lo, long long hi) const {
+    if (!v.is_number_integer()) fail(path, std::string("must be an integer, found ") + type_name(v));
+    const auto range = [&] { return std::to_string(lo) + " .. " + std::to_string(hi); };
+    if (v.is_number_unsigned() &&
+        v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()))
+      fail(path, "is outside " + range());
+    const auto i = v.get<long long>();
+    require_int_in(i, lo, hi, file, path);
+    return i;
+  }
+
+  // Sets `field` from obj[key] when the key is present.
+  void read_number(const json& obj, const std::string& path, const char* key, double& field) const {
+    if (const json* v = optional(obj, key)) field = number(*v, join(path, key));
+  }
+
+  // An enum written as one of its names: `from_name` maps a name to the value or nullopt.
+  template <typename E, typename FromName>
+  E name(const json& v, const std::string& path, FromName from_name,
+         std::initializer_list<const char*> names) const {
+    const std::string s = string(v, path);
+    if (const std::optional<E> e = from_name(s)) return *e;
+    fail(path, "must be one of " + quoted_list(names) + ", found \"" + s + "\"");
+  }
+};
+
+// A number as a person writes it (70, 0.25), not std::to_string's 70.000000.
+std::string number_text(double v) {
+  std::ostringstream out;
+  out.precision(10);
+  out << v;
+  return out.str();
+}
+
+// "labels" keys other than "default": a label number 1..255 in plain decimal (no sign, no leading zeros).
+std::optional<int> label_number(const std::string& key) {
+  if (key.empty() || key.size() > 3 || key[0] == '0') return std::nullopt;
+  int n = 0;
+  for (const char c : key) {
+    if (c < '0' || c > '9') return std::nullopt;
+    n = n * 10 + (c - '0');
+  }
+  if (n < 1 || n > kMaxLabel) return std::nullopt;
+  return n;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The sections
+
+PageStyle read_page(const Reader& r, const json& v) {
+  r.expect_object(v, "page");
+  r.only_keys(v, "page", {"width_mm", "height_mm", "margin_mm", "raster_dpi"});
+  PageStyle p;
+  r.read_number(v, "page", "width_mm", p.width_mm);
+  r.read_number(v, "page", "height_mm", p.height_mm);
+  r.read_number(v, "page", "margin_mm", p.margin_mm);
+  r.read_number(v, "page", "raster_dpi", p.raster_dpi);
+  require_above(p.width_mm, 0, 2000, r.file, "page.width_mm");
+  require_above(p.height_mm, 0, 2000, r.file, "page.height_mm");
+  require_in(p.margin_mm, 0, 1000, r.file, "page.margin_mm");
+  if (2 * p.margin_mm >= std::min(p.width_mm, p.height_mm))
+    r.fail("page.margin_mm", "a margin of " + number_text(p.margin_mm) + " mm leaves no drawing area on a " +
+                                 number_text(p.width_mm) + " x " + number_text(p.height_mm) +
+                                 " mm page (twice the margin must be less than the width and the height)");
+  require_in(p.raster_dpi, 10, 4800, r.file, "page.raster_dpi");
+  return p;
+}
+
+GBufferStyle read_gbuffer(const Reader& r, const json& v) {
+  r.expect_object(v, "gbuffer");
+  r.only_keys(v, "gbuffer",
+              {"size_px", "surface", "mask_sigma_voxels", "step_voxels", "gradient", "normals"});
+  GBufferStyle g;
+  if (const json* s = Reader::optional(v, "size_px"))
+    g.size_px = static_cast<int>(r.integer(*s, "gbuffer.size_px", 16, 16384));
+  if (const json* s = Reader::optional(v, "surface"))
+    g.surface = r.name<SurfaceMode>(*s, "gbuffer.surface", surface_mode_from_name, {"subvoxel", "nearest"});
+  r.read_number(v, "gbuffer", "mask_sigma_voxels", g.mask_sigma_voxels);
+  r.read_number(v, "gbuffer", "step_voxels", g.step_voxels);
+  if (const json* s = Reader::optional(v, "gradient"))
+    g.gradient = r.name<GradientMethod>(*s, "gbuffer.gradient", gradient_method_from_name,
+                                        {"regression", "central_difference"});
+  if (const json* s = Reader::optional(v, "normals"))
+    g.normals = r.name<NormalSource>(*s, "gbuffer.normals", normal_source_from_name, {"mask", "volume"});
+  // The ranges are the ray caster's own.
+  RaycastParams check;
+  check.mask_sigma_voxels = g.mask_sigma_voxels;
+  check.step_voxels = g.step_voxels;
+  check_raycast_params(check, r.file, "gbuffer");
+  return g;
+}
+
+void read_light(const Reader& r, const json& v, Style& s) {
+  r.expect_object(v, "light");
+  r.only_keys(v, "light",
+              {"theta_deg", "phi_deg", "ambient", "diffuse", "specular", "specular_exponent", "value_weight",
+               "blur_sigma_mm"});
+  LightParams& l = s.light;
+  const std::pair<const char*, double*> fields[] = {
+      {"theta_deg", &l.theta_deg},       {"phi_deg", &l.phi_deg},
+      {"ambient", &l.ambient},           {"diffuse", &l.diffuse},
+      {"specular", &l.specular},         {"specular_exponent", &l.specular_exponent},
+      {"value_weight", &l.value_weight}, {"blur_sigma_mm", &s.light_blur_sigma_mm}};
+  for (const auto& [key, field] : fields) r.read_number(v, "light", key, *field);
+  check_light_params(l, r.file, "light");
+  require_in(s.light_blur_sigma_mm, 0, 20, r.file, "light.blur_sigma_mm");
+}
+
+// A technique: an object of its parameters, or false (off).
+std::optional<ShadingLabelParams> read_shading_technique(const Reader& r, const json& v,
+                                                         const std::string& path) {
+  if (v.is_boolean()) {
+    if (!v.get<bool>()) return std::nullopt;
+    r.fail(path,
+           "must be an object of parameters or false, found true (write {} for the default parameters)");
+  }
+  if (!v.is_object())
+    r.fail(path, std::string("must be an object of parameters or false, found ") + Reader::type_name(v));
+  r.only_keys(v, path, {"threshold"});
+  ShadingLabelParams p;
+  r.read_number(v, path, "threshold", p.threshold);
+  check_shading_params(p, r.file, path);
+  return p;
+}
+
+std::string read_label_name(const Reader& r, const json& v, const std::string& path) {
+  const std::string name = r.string(v, path);
+  if (name.empty()) r.fail(path, "a label name must not be empty (leave the key out for \"label N\")");
+  for (const char c : name)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      r.fail(path, "the label name \"" + name + "\" holds a control character (line break, tab, ...)");
+  return name;
+}
+
+// One entry of "labels". In "labels.default" a missing technique is off; in "labels.N" it is inherited.
+LabelStyle read_label(const Reader& r, const json& v, const std::string& path, bool is_default) {
+  r.expect_object(v, path);
+  if (is_default)
+    r.only_keys(v, path, {"draw", "shading"});
+  else
+    r.only_keys(v, path, {"name", "draw", "shading"});
+  LabelStyle l;
+  if (const json* n = Reader::optional(v, "name")) l.name = read_label_name(r, *n, path + ".name");
+  if (const json* d = Reader::optional(v, "draw")) l.draw = r.boolean(*d, path + ".draw");
+  if (const json* t = Reader::optional(v, "shading"))
+    l.shading = read_shading_technique(r, *t, path + ".shading");
+  else
+    l.inherits_shading = !is_default;
+  return l;
+}
+
+void read_labels(const Reader& r, const json& v, Style& s) {
+  r.expect_object(v, "labels");
+  for (const auto& item : v.items()) {
+    const std::string path = "labels." + item.key();
+    if (item.key() == "default") {
+      s.default_label = read_label(r, item.value(), path, true);
+    } else if (const std::optional<int> n = label_number(item.key())) {
+      s.labels[*n] = read_label(r, item.value(), path, false);
+    } else {
+      r.fail(
+          path,
+          "not a label: the keys of \"labels\" are \"default\" or a label number 1..255 written in decimal "
+          "without sign or leading zeros");
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Writing
+
+json label_json(const LabelStyle& l, bool is_default) {
+  json j = json::object();
+  if (!is_default && !l.name.empty()) j["name"] = l.name;
+  j["draw"] = l.draw;
+  if (is_default || !l.inherits_shading)
+    j["shading"] = l.shading ? json{{"threshold", l.shading->threshold}} : json(false);
+  return j;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// JSON text with repeated keys refused (a parser silently keeps the last), naming the key's path.
+
+json parse_json_text(const std::string& text, const std::filesystem::path& file) {
+  struct Frame {
+    bool is_object = false;
+    std::set<std::string> keys;
+    std::string key;
+    long index = -1;
+  };
+  std::vector<Frame> frames;
+  const auto path_of = [&] {
+    std::string p;
+    for (const Frame& f : frames)
+      p += f.is_object ? (p.empty() ? "" : ".") + f.key : "[" + std::to_string(f.index) + "]";
+    return p;
+  };
+  const json::parser_callback_t callback = [&](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        if (!frames.empty() && !frames.back().is_object) ++frames.back().index;
+        frames.push_back({event == json::parse_event_t::object_start, {}, {}, -1});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames.pop_back();
+        break;
+      case json::parse_event_t::key:
+        frames.back().key = parsed.get<std::string>();
+        if (!frames.back().keys.insert(frames.back().key).second)
+          throw InputError(file, path_of(), "key repeated");
+        break;
+      case json::parse_event_t::value:
+        if (!frames.empty() && !frames.back().is_object) ++frames.back().index;
+        break;
+    }
+    return true;
+  };
+  // nlohmann's messages read "[json.exception.parse_error.101] parse error at line L, column C: ...".
+  const auto message = [](const json::exception& e) {
+    std::string what = e.what();
+    if (const auto close = what.find("] "); close != std::string::npos) what = what.substr(close + 2);
+    return what;
+  };
+  try {
+    return json::parse(text, callback);
+  } catch (const json::out_of_range& e) {
+    // A number too large for a double (1e999): the parser stops at the value of the key seen last.
+    throw InputError(file, path_of(), "must be a finite number (" + message(e) + ")");
+  } catch (const json::exception& e) {
+    throw InputError(file, "", "not valid JSON: " + message(e));
+  }
+}
+
+std::string list_text(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------------
+
+LabelStyle Style::label_style(int label) const {
+  LabelStyle off;
+  off.draw = false;
+  if (label < 1 || label > kMaxLabel) return off;
+  const auto default_shading =
+      default_label && !default_label->inherits_shading ? default_label->shading : std::nullopt;
+  if (const auto it = labels.find(label); it != labels.end()) {
+    LabelStyle s = it->second;
+    if (s.inherits_shading) s.shading = default_shading;
+    s.inherits_shading = false;
+    return s;
+  }
+  if (!default_label) return off;
+  LabelStyle s;
+  s.draw = default_label->draw;
+  s.shading = default_shading;
+  return s;
+}
+
+std::vector<int> Style::drawn_labels(int label_count) const {
+  std::vector<int> out;
+  for (int label = 1; label <= std::min(label_count, kMaxLabel); ++label)
+    if (label_style(label).is_drawn()) out.push_back(label);
+  return out;
+}
+
+Style parse_style(const nlohmann::json& root, const std::filesystem::path& file) {
+  const Reader r{file};
+  if (!root.is_object())
+    r.fail("", std::string("a style must be a JSON object, found ") + Reader::type_name(root));
+  r.only_keys(root, "", {"format", "version", "page", "background", "gbuffer", "light", "shading", "labels"});
+
+  // Format and version
+  const json* format = Reader::optional(root, "format");
+  if (!format)
+    r.fail("format", "required key is missing (a style file starts with \"format\": \"siv-style\")");
+  const std::string format_name = r.string(*format, "format");
+  if (format_name != kFormat)
+    r.fail("format", "must be \"" + std::string(kFormat) + "\", found \"" + format_name + "\"");
+  if (const json* version = Reader::optional(root, "version")) {
+    if (!version->is_number_integer())
+      r.fail("version", std::string("must be an integer, found ") + Reader::type_name(*version));
+    // JSON text gives non-negative integers as unsigned, so compare in the value's own signedness.
+    const bool is_newer = version->is_number_unsigned()
+                              ? version->get<std::uint64_t>() > static_cast<std::uint64_t>(kVersion)
+                              : version->get<long long>() > kVersion;
+    const bool is_older = !version->is_number_unsigned() && version->get<long long>() < kVersion;
+    if (is_newer || is_older)
+      r.fail("version", "SIV reads style version " + std::to_string(kVersion) + ", found " + version->dump() +
+                            (is_newer ? " (written by a newer SIV?)" : ""));
+  }
+
+  // The sections
+  Style s;
+  if (const json* v = Reader::optional(root, "page")) s.page = read_page(r, *v);
+  if (const json* v = Reader::optional(root, "background"))
+    s.background = r.name<Polarity>(*v, "background",
+                                    [](std::string_view n) -> std::optional<Polarity> {
+                                      if (n == "white") return Polarity::BlackOnWhite;
+                                      if (n == "black") return Polarity::WhiteOnBlack;
+                                      return std::nullopt;
+                                    },
+                                    {"white", "black"});
+  if (const json* v = Reader::optional(root, "gbuffer")) s.gbuffer = read_gbuffer(r, *v);
+  if (const json* v = Reader::optional(root, "light")) read_light(r, *v, s);
+  if (const json* v = Reader::optional(root, "shading")) {
+    r.expect_object(*v, "shading");
+    r.only_keys(*v, "shading", {"shade_maximum"});
+    r.read_number(*v, "shading", "shade_maximum", s.shading.shade_maximum);
+    check_shading_params(s.shading, file, "shading");
+  }
+  if (const json* v = Reader::optional(root, "labels")) read_labels(r, *v, s);
+  return s;
+}
+
+Style read_style(const std::filesystem::path& path) {
+  return parse_style(parse_json_text(read_text_file(path), path), path);
+}
+
+nlohmann::json style_to_json(const Style& s) {
+  json j;
+  j["format"] = kFormat;
+  j["version"] = kVersion;
+  j["page"] = {{"width_mm", s.page.width_mm},
+               {"height_mm", s.page.height_mm},
+               {"margin_mm", s.page.margin_mm},
+               {"raster_dpi", s.page.raster_dpi}};
+  j["background"] = s.background == Polarity::BlackOnWhite ? "white" : "black";
+  j["gbuffer"] = {{"size_px", s.gbuffer.size_px},
+                  {"surface", std::string(surface_mode_name(s.gbuffer.surface))},
+                  {"mask_sigma_voxels", s.gbuffer.mask_sigma_voxels},
+                  {"step_voxels", s.gbuffer.step_voxels},
+                  {"gradient", std::string(gradient_method_name(s.gbuffer.gradient))},
+                  {"normals", std::string(normal_source_name(s.gbuffer.normals))}};
+  j["light"] = {{"theta_deg", s.light.theta_deg},       {"phi_deg", s.light.phi_deg},
+                {"ambient", s.light.ambient},           {"diffuse", s.light.diffuse},
+                {"specular", s.light.specular},         {"specular_exponent", s.light.specular_exponent},
+                {"value_weight", s.light.value_weight}, {"blur_sigma_mm", s.light_blur_sigma_mm}};
+  j["shading"] = {{"shade_maximum", s.shading.shade_maximum}};
+  json labels = json::object();
+  if (s.default_label) labels["default"] = label_json(*s.default_label, true);
+  for (const auto& [label, style] : s.labels) labels[std::to_string(label)] = label_json(style, false);
+  j["labels"] = std::move(labels);
+  return j;
+}
+
+std::vector<std::string> preset_names(const std::vector<std::filesystem::path>& preset_dirs) {
+  std::set<std::string> names;
+  for (const std::filesystem::path& dir : preset_dirs) {
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::filesystem::path& p = it->path();
+      std::error_code file_ec;
+      if (p.extension() == ".json" && it->is_regular_file(file_ec)) names.insert(p.stem().string());
+    }
+  }
+  return {names.begin(), names.end()};
+}
+
+std::filesystem::path resolve_style_path(std::string_view name_or_path,
+                                         const std::vector<std::filesystem::path>& preset_dirs) {
+  const std::filesystem::path given{std::string(name_or_path)};
+  std::error_code ec;
+  if (!name_or_path.empty() && std::filesystem::is_regular_file(given, ec)) return given;
+
+  // A bare name: one path component, not "." or "..", without the .json a file name would carry.
+  const bool is_bare = !name_or_path.empty() && given.filename() == given && name_or_path != "." &&
+                       name_or_path != ".." && given.extension() != ".json";
+  if (is_bare)
+    for (const std::filesystem::path& dir : preset_dirs) {
+      const std::filesystem::path candidate = dir / (std::string(name_or_path) + ".json");
+      if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
+    }
+
+  // Neither: say what there is.
+  std::vector<std::string> dirs;
+  for (const std::filesystem::path& d : preset_dirs) dirs.push_back(d.string());
+  const std::vector<std::string> presets = preset_names(preset_dirs);
+  const std::string available =
+      presets.empty() ? "no presets found in " + (dirs.empty() ? "(no preset folders)" : list_text(dirs))
+                      : "the presets are " + list_text(presets) + " (in " + list_text(dirs) + ")";
+  const std::string what = is_bare ? "no style file or preset named \"" + std::string(name_or_path) + "\""
+                                   : "no style file \"" + std::string(name_or_path) + "\"";
+  throw InputError("", "style", what + "; " + available);
+}
+
+}  // namespace siv
