@@ -45,7 +45,7 @@ void JsonReader::only_keys(const json& obj, const std::string& path, std::initia
   }
 }
 
-const json* JsonReader::optional(const json& obj, const char* key) const {
+const json* JsonReader::optional(const json& obj, const char* key) {
   const auto it = obj.find(key);
   return it == obj.end() ? nullptr : &*it;
 }
@@ -126,16 +126,19 @@ json parse_json_strict(const std::string& text, const std::filesystem::path& fil
     }
     return true;
   };
+  // nlohmann's messages read "[json.exception.parse_error.101] parse error at line L, column C: ...".
+  const auto message = [](const json::exception& e) {
+    std::string what = e.what();
+    if (const auto close = what.find("] "); close != std::string::npos) what = what.substr(close + 2);
+    return what;
+  };
   try {
     return json::parse(text, callback);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    if (const auto close = what.find("] "); close != std::string::npos) what = what.substr(close + 2);
-    throw InputError(file, "", "not valid JSON: " + what);
   } catch (const json::out_of_range& e) {
-    std::string what = e.what();
-    if (const auto close = what.find("] "); close != std::string::npos) what = what.substr(close + 2);
-    throw InputError(file, "", "not valid JSON: " + what);
+    // A number too large for a double (1e999): the parser stops at the value of the key seen last.
+    throw InputError(file, path_of(), "must be a finite number (" + message(e) + ")");
+  } catch (const json::exception& e) {
+    throw InputError(file, "", "not valid JSON: " + message(e));
   }
 }
 

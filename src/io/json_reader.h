@@ -27,7 +27,7 @@ struct JsonReader {
   void expect_object(const nlohmann::json& v, const std::string& path) const;
   // Refuses keys outside `allowed`, listing the allowed ones.
   void only_keys(const nlohmann::json& obj, const std::string& path, std::initializer_list<const char*> allowed) const;
-  const nlohmann::json* optional(const nlohmann::json& obj, const char* key) const;  // nullptr when absent
+  static const nlohmann::json* optional(const nlohmann::json& obj, const char* key);  // nullptr when absent
   const nlohmann::json& required(const nlohmann::json& obj, const std::string& path, const char* key) const;
 
   std::string string(const nlohmann::json& v, const std::string& path) const;

@@ -13,6 +13,7 @@
 
 #include "core/checks.h"
 #include "core/error.h"
+#include "io/json_reader.h"
 #include "io/file_io.h"
 
 namespace siv {
@@ -27,91 +28,11 @@ constexpr int kMaxLabel = 255;
 // ---------------------------------------------------------------------------------------------------------
 // Reading helpers: every failure names the file and the key path.
 
-struct Reader {
-  const std::filesystem::path& file;
-
-  [[noreturn]] void fail(const std::string& path, const std::string& message) const {
-    throw InputError(file, path, message);
-  }
-
-  static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
-  static const char* type_name(const json& v) {
-    switch (v.type()) {
-      case json::value_t::null:
-        return "null";
-      case json::value_t::object:
-        return "an object";
-      case json::value_t::array:
-        return "an array";
-      case json::value_t::string:
-        return "a string";
-      case json::value_t::boolean:
-        return "a boolean";
-      case json::value_t::number_integer:
-      case json::value_t::number_unsigned:
-        return "an integer";
-      case json::value_t::number_float:
-        return "a number";
-      default:
-        return "something else";
-    }
-  }
-
+struct Reader : JsonReader {
   static std::string quoted_list(std::initializer_list<const char*> names) {
     std::string list;
     for (const char* n : names) list += (list.empty() ? "\"" : ", \"") + std::string(n) + "\"";
     return list;
-  }
-
-  void expect_object(const json& v, const std::string& path) const {
-    if (!v.is_object()) fail(path, std::string("must be an object, found ") + type_name(v));
-  }
-
-  // Refuses keys outside `allowed`, naming the full key path and the keys allowed there.
-  void only_keys(const json& obj, const std::string& path, std::initializer_list<const char*> allowed) const {
-    for (const auto& item : obj.items()) {
-      const bool known =
-          std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return item.key() == a; });
-      if (!known) {
-        std::string list;
-        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(join(path, item.key()), "unknown key (allowed here: " + list + ")");
-      }
-    }
-  }
-
-  static const json* optional(const json& obj, const char* key) {
-    const auto it = obj.find(key);
-    return it == obj.end() ? nullptr : &*it;
-  }
-
-  std::string string(const json& v, const std::string& path) const {
-    if (!v.is_string()) fail(path, std::string("must be a string, found ") + type_name(v));
-    return v.get<std::string>();
-  }
-  bool boolean(const json& v, const std::string& path) const {
-    if (!v.is_boolean()) fail(path, std::string("must be true or false, found ") + type_name(v));
-    return v.get<bool>();
-  }
-  double number(const json& v, const std::string& path) const {
-    if (!v.is_number()) fail(path, std::string("must be a number, found ") + type_name(v));
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) fail(path, "must be a finite number (1e999 and the like overflow to infinity)");
-    return d;
-  }
-  // An integer in lo..hi; a number with a fraction or exponent (1024.0, 1e3) is refused.
-  long long integer(const json& v, const std::string& path, long long lo, long long hi) const {
-    if (!v.is_number_integer()) fail(path, std::string("must be an integer, found ") + type_name(v));
-    const auto range = [&] { return std::to_string(lo) + " .. " + std::to_string(hi); };
-    if (v.is_number_unsigned() &&
-        v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()))
-      fail(path, "is outside " + range());
-    const auto i = v.get<long long>();
-    require_int_in(i, lo, hi, file, path);
-    return i;
   }
 
   // Sets `field` from obj[key] when the key is present.
@@ -283,61 +204,6 @@ json label_json(const LabelStyle& l, bool is_default) {
   return j;
 }
 
-// ---------------------------------------------------------------------------------------------------------
-// JSON text with repeated keys refused (a parser silently keeps the last), naming the key's path.
-
-json parse_json_text(const std::string& text, const std::filesystem::path& file) {
-  struct Frame {
-    bool is_object = false;
-    std::set<std::string> keys;
-    std::string key;
-    long index = -1;
-  };
-  std::vector<Frame> frames;
-  const auto path_of = [&] {
-    std::string p;
-    for (const Frame& f : frames)
-      p += f.is_object ? (p.empty() ? "" : ".") + f.key : "[" + std::to_string(f.index) + "]";
-    return p;
-  };
-  const json::parser_callback_t callback = [&](int, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        if (!frames.empty() && !frames.back().is_object) ++frames.back().index;
-        frames.push_back({event == json::parse_event_t::object_start, {}, {}, -1});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames.pop_back();
-        break;
-      case json::parse_event_t::key:
-        frames.back().key = parsed.get<std::string>();
-        if (!frames.back().keys.insert(frames.back().key).second)
-          throw InputError(file, path_of(), "key repeated");
-        break;
-      case json::parse_event_t::value:
-        if (!frames.empty() && !frames.back().is_object) ++frames.back().index;
-        break;
-    }
-    return true;
-  };
-  // nlohmann's messages read "[json.exception.parse_error.101] parse error at line L, column C: ...".
-  const auto message = [](const json::exception& e) {
-    std::string what = e.what();
-    if (const auto close = what.find("] "); close != std::string::npos) what = what.substr(close + 2);
-    return what;
-  };
-  try {
-    return json::parse(text, callback);
-  } catch (const json::out_of_range& e) {
-    // A number too large for a double (1e999): the parser stops at the value of the key seen last.
-    throw InputError(file, path_of(), "must be a finite number (" + message(e) + ")");
-  } catch (const json::exception& e) {
-    throw InputError(file, "", "not valid JSON: " + message(e));
-  }
-}
-
 std::string list_text(const std::vector<std::string>& items) {
   std::string out;
   for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
@@ -375,7 +241,7 @@ std::vector<int> Style::drawn_labels(int label_count) const {
 }
 
 Style parse_style(const nlohmann::json& root, const std::filesystem::path& file) {
-  const Reader r{file};
+  const Reader r{{file}};
   if (!root.is_object())
     r.fail("", std::string("a style must be a JSON object, found ") + Reader::type_name(root));
   r.only_keys(root, "", {"format", "version", "page", "background", "gbuffer", "light", "shading", "labels"});
@@ -424,7 +290,7 @@ Style parse_style(const nlohmann::json& root, const std::filesystem::path& file)
 }
 
 Style read_style(const std::filesystem::path& path) {
-  return parse_style(parse_json_text(read_text_file(path), path), path);
+  return parse_style(parse_json_strict(read_text_file(path), path), path);
 }
 
 nlohmann::json style_to_json(const Style& s) {

@@ -148,5 +148,5 @@ TEST_CASE("Camera JSON errors name the file and the key", "[camera]") {
   std::ofstream(dir / "bad.json") << R"({"width_px": 10, "width_px": 20})";
   CHECK_THAT(error_of([&] { read_camera(dir / "bad.json"); }), Catch::Contains("width_px: key repeated"));
   std::ofstream(dir / "huge.json") << R"({"extent_mm": 1e999})";
-  CHECK_THAT(error_of([&] { read_camera(dir / "huge.json"); }), Catch::Contains("huge.json: not valid JSON"));
+  CHECK_THAT(error_of([&] { read_camera(dir / "huge.json"); }), Catch::Contains("huge.json: extent_mm: must be a finite number"));
 }

@@ -159,7 +159,7 @@ TEST_CASE("Session errors name the JSON path of the problem", "[session]") {
       {R"([1, 2])", ""},
       {R"({"format": "siv-session", "version": 1, "volume": "ct.nrrd",)", ""},
       {with_operation(R"({"op": "grow", "seed": [1, 2, 3], "segment": "a", "tolerance": NaN})"), ""},
-      {with_operation(R"({"op": "grow", "seed": [1, 2, 3], "segment": "a", "tolerance": 1e999})"), ""},
+      {with_operation(R"({"op": "grow", "seed": [1, 2, 3], "segment": "a", "tolerance": 1e999})"), "operations[0].tolerance"},
   };
   int n = 0;
   for (const auto& [text, field] : cases) {
