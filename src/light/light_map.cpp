@@ -1,8 +1,229 @@
+// The light map (thesis 6.3): Phong lighting of the G-buffer hits by one white light at infinity (equation 6.1)
+// and the separable, mask-normalised Gaussian blur of it (6.3.2, equation 6.4).
 #include "light/light_map.h"
 
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <thread>
+#include <vector>
+
 #include "core/checks.h"
+#include "core/error.h"
 
 namespace siv {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Runs f(y_begin, y_end) over fixed tiles of kTileRows rows, on up to hardware_concurrency threads when the
+// image holds at least kParallelPixels pixels. Every pixel is computed by the same code whichever thread
+// takes its tile, so the result does not depend on the thread count. Measured on the 2-core build machine
+// (bench/light_bench.cpp): two threads take the 1024^2 blur (sigma 2) from ~29 ms to ~15 ms; under
+// 2^16 pixels the thread start costs more than it saves.
+constexpr int kTileRows = 32;
+constexpr std::int64_t kParallelPixels = std::int64_t{1} << 16;
+
+template <class F>
+void for_row_tiles(int width, int height, F&& f) {
+  const int tiles = (height + kTileRows - 1) / kTileRows;
+  const auto run_tile = [&](int t) { f(t * kTileRows, std::min(height, (t + 1) * kTileRows)); };
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = std::int64_t{width} * height < kParallelPixels ? 1 : std::min(hardware, tiles);
+  if (threads <= 1) {
+    for (int t = 0; t < tiles; ++t) run_tile(t);
+    return;
+  }
+  std::atomic<int> next{0};
+  const auto worker = [&] {
+    for (int t = next.fetch_add(1); t < tiles; t = next.fetch_add(1)) run_tile(t);
+  };
+  std::vector<std::jthread> pool;
+  pool.reserve(static_cast<std::size_t>(threads - 1));
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+}
+
+// Half of the normalised Gaussian kernel of equation 6.4, taps 0..ceil(3 sigma) (the kernel is symmetric),
+// cut at max_radius (taps beyond the image's size never meet a pixel).
+std::vector<float> gaussian_half_kernel(double sigma, int max_radius) {
+  const int radius = static_cast<int>(std::min<double>(std::ceil(3.0 * sigma), max_radius));
+  std::vector<double> g(static_cast<std::size_t>(radius) + 1);
+  double sum = 0;
+  for (int k = 0; k <= radius; ++k) {
+    g[static_cast<std::size_t>(k)] = std::exp(-0.5 * k * k / (sigma * sigma)) / (sigma * std::sqrt(2 * kPi));
+    sum += (k == 0 ? 1.0 : 2.0) * g[static_cast<std::size_t>(k)];
+  }
+  std::vector<float> out(g.size());
+  for (std::size_t k = 0; k < g.size(); ++k) out[k] = static_cast<float>(g[k] / sum);
+  return out;
+}
+
+// One row of the horizontal pass: out[x] = sum_k g_|k| in[x + k] over the taps inside the row.
+void convolve_row(std::span<const float> in, std::span<float> out, const std::vector<float>& g) {
+  const int width = static_cast<int>(in.size());
+  const int radius = static_cast<int>(g.size()) - 1;
+  for (int x = 0; x < width; ++x) {
+    const int lo = std::max(-radius, -x), hi = std::min(radius, width - 1 - x);
+    float sum = 0;
+    for (int k = lo; k <= hi; ++k) sum += g[static_cast<std::size_t>(std::abs(k))] * in[static_cast<std::size_t>(x + k)];
+    out[static_cast<std::size_t>(x)] = sum;
+  }
+}
+
+bool same_size(const auto& a, int width, int height) { return a.width() == width && a.height() == height; }
+
+}  // namespace
+
+Eigen::Vector3d light_direction(const Camera& camera, double theta_deg, double phi_deg) {
+  const double theta = theta_deg * kPi / 180, phi = phi_deg * kPi / 180;
+  // Camera space: x right, y down, z forward. Toward the viewer is -z, the image's left -x, its top -y.
+  const Eigen::Vector3d in_plane = std::cos(phi) * Eigen::Vector3d(-1, 0, 0) + std::sin(phi) * Eigen::Vector3d(0, -1, 0);
+  const Eigen::Vector3d l_camera = std::cos(theta) * Eigen::Vector3d(0, 0, -1) + std::sin(theta) * in_plane;
+  return (camera.world_from_camera.normalized() * l_camera).normalized();
+}
+
+LightMap compute_light_map(const GBuffers& gbuffers, const Camera& camera, const LightParams& params) {
+  check_light_params(params);
+  const int width = gbuffers.width(), height = gbuffers.height();
+  if (!same_size(gbuffers.normal, width, height))
+    throw Error("compute_light_map: the normal buffer does not have the label buffer's size");
+  const bool uses_value = params.value_weight > 0;
+  if (uses_value && !same_size(gbuffers.value, width, height))
+    throw Error("compute_light_map: the value buffer does not have the label buffer's size");
+  const bool is_perspective = camera.projection == Projection::Perspective;
+  const bool uses_position = is_perspective && params.specular > 0;
+  if (uses_position && !same_size(gbuffers.world_mm, width, height))
+    throw Error("compute_light_map: the world position buffer does not have the label buffer's size");
+
+  // The constant vectors: toward the light, the view direction (camera z) and, for perspective, the eye.
+  const Eigen::Vector3d l = light_direction(camera, params.theta_deg, params.phi_deg);
+  const Eigen::Vector3d forward = (camera.world_from_camera.normalized() * Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d eye_mm = camera.centre_mm - forward * camera.distance_mm;
+
+  // The hits' value range, for V = (1 - w) + w * normalised value.
+  double value_lo = std::numeric_limits<double>::infinity(), value_hi = -value_lo;
+  if (uses_value) {
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        if (!gbuffers.is_hit(x, y) || !std::isfinite(gbuffers.value(x, y))) continue;
+        value_lo = std::min(value_lo, static_cast<double>(gbuffers.value(x, y)));
+        value_hi = std::max(value_hi, static_cast<double>(gbuffers.value(x, y)));
+      }
+  }
+  // A hit without a finite value, or a single value over all hits, counts as the top of the range (V = 1).
+  const auto value_factor = [&](int x, int y) {
+    if (!uses_value) return 1.0;
+    const double v = gbuffers.value(x, y);
+    const double t = std::isfinite(v) && value_hi > value_lo ? (v - value_lo) / (value_hi - value_lo) : 1.0;
+    return (1 - params.value_weight) + params.value_weight * t;
+  };
+
+  // I = V (k_a + k_d max(0, n.l) + k_s max(0, r.v)^e) with r = 2 (n.l) n - l, the light's mirror direction.
+  // The specular term is dropped where n.l <= 0: a surface facing away from the light has no highlight
+  // (the plain formula would put one on the dark side, where r.v can be positive).
+  LightMap map;
+  map.raw = Image<float>(width, height, 0.0f);
+  Image<std::uint8_t> hit_mask(width, height, 0);
+  for_row_tiles(width, height, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < width; ++x) {
+        if (!gbuffers.is_hit(x, y)) continue;
+        hit_mask(x, y) = 1;
+        const Eigen::Vector3d n_raw = gbuffers.normal(x, y).cast<double>();
+        const double n_len = n_raw.norm();
+        double intensity = params.ambient;
+        if (n_len > 0 && std::isfinite(n_len)) {
+          const Eigen::Vector3d n = n_raw / n_len;
+          const double n_dot_l = n.dot(l);
+          if (n_dot_l > 0) {
+            intensity += params.diffuse * n_dot_l;
+            if (params.specular > 0) {
+              Eigen::Vector3d v = -forward;
+              if (uses_position) {
+                const Eigen::Vector3d to_eye = eye_mm - gbuffers.world_mm(x, y).cast<double>();
+                const double d = to_eye.norm();
+                if (d > 0 && std::isfinite(d)) v = to_eye / d;
+              }
+              const Eigen::Vector3d r = 2 * n_dot_l * n - l;
+              const double r_dot_v = std::max(0.0, r.dot(v));
+              intensity += params.specular * std::pow(r_dot_v, params.specular_exponent);
+            }
+          }
+        }
+        map.raw(x, y) = static_cast<float>(std::clamp(value_factor(x, y) * intensity, 0.0, 1.0));
+      }
+  });
+  map.blurred = gaussian_blur(map.raw, params.blur_sigma_px, &hit_mask);
+  return map;
+}
+
+Image<float> gaussian_blur(const Image<float>& image, double sigma_px, const Image<std::uint8_t>* mask) {
+  if (!std::isfinite(sigma_px) || sigma_px < 0)
+    throw Error("gaussian_blur: sigma_px must be a finite number >= 0, not " + std::to_string(sigma_px));
+  const int width = image.width(), height = image.height();
+  if (mask && !same_size(*mask, width, height))
+    throw Error("gaussian_blur: the mask is " + std::to_string(mask->width()) + " x " + std::to_string(mask->height()) +
+                ", the image " + std::to_string(width) + " x " + std::to_string(height));
+  const auto is_in = [&](int x, int y) { return !mask || (*mask)(x, y) != 0; };
+
+  if (sigma_px == 0) {
+    Image<float> out = image;
+    if (mask)
+      for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+          if (!is_in(x, y)) out(x, y) = 0;
+    return out;
+  }
+
+  // Normalised convolution: blurred = G * (m f) / G * m, with m the mask (1 everywhere without one) and
+  // pixels beyond the image's edge counted as m = 0, so the weights are renormalised there too. G is
+  // separable, so numerator and denominator are each a horizontal then a vertical pass, and the quotient is
+  // exactly the 2D normalised convolution.
+  const std::vector<float> g = gaussian_half_kernel(sigma_px, std::max(width, height));
+  const int radius = static_cast<int>(g.size()) - 1;
+  Image<float> num(width, height), den(width, height);
+
+  // Horizontal pass
+  for_row_tiles(width, height, [&](int y0, int y1) {
+    std::vector<float> mf(static_cast<std::size_t>(width)), m(static_cast<std::size_t>(width));
+    for (int y = y0; y < y1; ++y) {
+      const auto in = image.row(y);
+      for (int x = 0; x < width; ++x) {
+        const bool inside = is_in(x, y);
+        m[static_cast<std::size_t>(x)] = inside ? 1.0f : 0.0f;
+        mf[static_cast<std::size_t>(x)] = inside ? in[static_cast<std::size_t>(x)] : 0.0f;
+      }
+      convolve_row(mf, num.row(y), g);
+      convolve_row(m, den.row(y), g);
+    }
+  });
+
+  // Vertical pass, a whole row at a time, and the quotient
+  Image<float> out(width, height, 0.0f);
+  for_row_tiles(width, height, [&](int y0, int y1) {
+    std::vector<float> n_acc(static_cast<std::size_t>(width)), d_acc(static_cast<std::size_t>(width));
+    for (int y = y0; y < y1; ++y) {
+      std::fill(n_acc.begin(), n_acc.end(), 0.0f);
+      std::fill(d_acc.begin(), d_acc.end(), 0.0f);
+      const int lo = std::max(-radius, -y), hi = std::min(radius, height - 1 - y);
+      for (int k = lo; k <= hi; ++k) {
+        const float w = g[static_cast<std::size_t>(std::abs(k))];
+        const auto n_row = num.row(y + k), d_row = den.row(y + k);
+        for (int x = 0; x < width; ++x) {
+          n_acc[static_cast<std::size_t>(x)] += w * n_row[static_cast<std::size_t>(x)];
+          d_acc[static_cast<std::size_t>(x)] += w * d_row[static_cast<std::size_t>(x)];
+        }
+      }
+      const auto out_row = out.row(y);
+      for (int x = 0; x < width; ++x)
+        if (is_in(x, y)) out_row[static_cast<std::size_t>(x)] = n_acc[static_cast<std::size_t>(x)] / d_acc[static_cast<std::size_t>(x)];
+    }
+  });
+  return out;
+}
 
 void check_light_params(const LightParams& p, const std::filesystem::path& file, const std::string& where) {
   require_in(p.theta_deg, 0, 180, file, where + ".theta_deg");
