@@ -22,3 +22,7 @@ endif()
 # Writing Drawings to every format (render/).
 add_executable(siv_drawing_bench drawing_bench.cpp)
 target_link_libraries(siv_drawing_bench PRIVATE siv_core siv_render siv_warnings benchmark::benchmark)
+
+# Gradient estimation, the light map and its Gaussian blur (src/gbuffer/gradient, src/light/light_map).
+add_executable(siv_light_bench light_bench.cpp)
+target_link_libraries(siv_light_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
