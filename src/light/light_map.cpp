@@ -20,9 +20,10 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Runs f(y_begin, y_end) over fixed tiles of kTileRows rows, on up to hardware_concurrency threads when the
 // image holds at least kParallelPixels pixels. Every pixel is computed by the same code whichever thread
-// takes its tile, so the result does not depend on the thread count. Measured on the 2-core build machine
-// (bench/light_bench.cpp): two threads take the 1024^2 blur (sigma 2) from ~29 ms to ~15 ms; under
-// 2^16 pixels the thread start costs more than it saves.
+// takes its tile, so the result does not depend on the thread count. Measured with bench/light_bench.cpp on
+// the 2-core build machine while other builds held it (load ~5): the main thread's CPU time halves
+// (blur 1024^2 sigma 2: 14-18 ms against 23 ms single-threaded) but wall time did not improve (24-33 ms
+// against 24 ms), as the second core was not free; the speed-up on an idle machine is still to be measured.
 constexpr int kTileRows = 32;
 constexpr std::int64_t kParallelPixels = std::int64_t{1} << 16;
 

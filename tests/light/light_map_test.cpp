@@ -2,6 +2,7 @@
 // mask-normalised separable Gaussian blur against a direct 2D convolution.
 #include "light/light_map.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
