@@ -14,8 +14,8 @@ namespace siv {
 // has this label or no hit at all (so against the background the line is the smooth silhouette), and 0
 // where it hit another label (so between labels the line runs between the pixels). Outside the image f = 0.
 // Pixels of the label read at least 0.5 and no-hit pixels below it, so the region holds exactly the label's
-// pixel centres (up to zero-area pieces) even where the coverage disagrees; empty coverage reads as the binary label mask.
-// Throws Error for label 0 (no hit) and for a coverage image of another size.
+// pixel centres (up to zero-area pieces) even where the coverage disagrees; empty coverage reads as the
+// binary label mask. Throws Error for label 0 (no hit) and for a coverage image of another size.
 Image<float> label_region_field(const GBuffers& gbuffers, std::uint8_t label);
 
 // Closed polygons (image px, pixel centres at +0.5) around the region where `field` >= level, found by
