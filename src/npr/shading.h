@@ -31,13 +31,14 @@ void check_shading_params(const ShadingGlobalParams& params, const std::filesyst
 
 // The shading image of one label, G-buffer px: ink 0..1 from the blurred light map at the label's pixels,
 // and outside them the nearest inside value carried out a few pixels (so the smooth resampling along the
-// clip edge does not pull in paper); 0 elsewhere.
+// clip edge does not pull in paper); 0 elsewhere. Throws InputError for parameters out of range, Error for
+// label 0 or a blurred light map of another size.
 Image<float> shading_image(const GBuffers& gbuffers, const LightMap& light, std::uint8_t label,
                            const ShadingLabelParams& label_params, const ShadingGlobalParams& global);
 
 // The label's shading as a layer named `name`: a float raster of the shading image placed one raster pixel
 // per G-buffer pixel (image_from_raster = identity), filter Smooth, clipped by label_region_clip.
-// A label with no pixels gives a layer with no raster.
+// A label with no pixels (or only zero-area regions) gives a layer with no raster.
 Layer shading_layer(const GBuffers& gbuffers, const LightMap& light, std::uint8_t label,
                     const ShadingLabelParams& label_params, const ShadingGlobalParams& global, std::string name);
 
