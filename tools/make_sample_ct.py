@@ -5,6 +5,9 @@ into SIV's sample volume, a gzip NRRD.
 Cranium.inv3 is a gzip-compressed tar. Its main.plist gives the matrix file, its dtype (int16), its shape
 in C order (108, 256, 256) = (z, y, x) and the spacing (x, y, z) in mm; matrix.dat holds the samples,
 little-endian, x fastest. The voxel order is kept exactly (no axis flips); the values are Hounsfield units.
+Its rows run from the back of the head to the face (the face lies at high y), so the NRRD's y axis points
+anterior: space direction (0, -sy, 0), with the origin moved so that world y (posterior) stays positive.
+Left and right cannot be told apart in this scan's anatomy; x is kept as stored (patient's left).
 
 Usage: make_sample_ct.py [INV3] [OUT.nrrd]   (defaults: the Debian package's file, share/sample/cranium.nrrd)
 Writes to a temporary file and renames it into place, so an interrupted run leaves nothing half-written.
@@ -50,16 +53,17 @@ def main():
     header = (
         "NRRD0004\n"
         f"# {plist.get('name', 'CT')} ({plist.get('modality', 'CT')}), from InVesalius' Cranium.inv3 (GPL-2)\n"
-        "# Converted by tools/make_sample_ct.py: voxel order as in matrix.dat, values in Hounsfield units\n"
+        "# Converted by tools/make_sample_ct.py: voxel order as in matrix.dat, values in Hounsfield units;\n"
+        "# rows run posterior to anterior, hence the negative y direction\n"
         "type: short\n"
         "dimension: 3\n"
         "space: left-posterior-superior\n"
         f"sizes: {nx} {ny} {nz}\n"
-        f"space directions: ({sx!r},0,0) (0,{sy!r},0) (0,0,{sz!r})\n"
+        f"space directions: ({sx!r},0,0) (0,{-sy!r},0) (0,0,{sz!r})\n"
         "kinds: domain domain domain\n"
         "endian: little\n"
         "encoding: gzip\n"
-        "space origin: (0,0,0)\n"
+        f"space origin: (0,{(ny - 1) * sy!r},0)\n"
         "sample units: HU\n"
         f"window:={plist.get('window_level', -18.0)!r} {plist.get('window_width', 406.0)!r}\n"
         "\n"

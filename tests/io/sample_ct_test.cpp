@@ -15,8 +15,9 @@ TEST_CASE("The sample CT reads with the size, type, spacing and values of matrix
   REQUIRE(v.size() == Size3{256, 256, 108});
   REQUIRE(v.type() == ScalarType::I16);
   REQUIRE(v.spacing_mm.isApprox(Eigen::Vector3d(0.9570312, 0.9570312, 1.5), 1e-9));
-  REQUIRE(v.direction.isIdentity(0));
-  REQUIRE(v.origin_mm.isZero(0));
+  // Rows run posterior to anterior (share/sample/README.md): the y axis points anterior.
+  REQUIRE(v.direction.isApprox(Eigen::Vector3d(1, -1, 1).asDiagonal().toDenseMatrix(), 0));
+  REQUIRE(v.origin_mm.isApprox(Eigen::Vector3d(0, 255 * 0.9570312, 0), 1e-9));
   REQUIRE(v.unit == "HU");
 
   // Values in Hounsfield units, voxel order as in matrix.dat (x fastest, no flips): figures read from
