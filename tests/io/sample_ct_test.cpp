@@ -42,7 +42,8 @@ TEST_CASE("The sample CT survives a round trip through every writer", "[sample-c
     const Volume r = read_volume(dir / name);
     REQUIRE(same_voxels(r, v));
     REQUIRE(r.spacing_mm.isApprox(v.spacing_mm, 1e-6));
-    REQUIRE((r.origin_mm - v.origin_mm).norm() < 1e-6);
+    // NIfTI-1 stores the origin as float32: 244.04 mm comes back within about 1e-5 mm.
+    REQUIRE((r.origin_mm - v.origin_mm).norm() < 2e-5);
     REQUIRE((r.direction - v.direction).norm() < 1e-6);
   }
 }
