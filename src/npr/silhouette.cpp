@@ -106,16 +106,20 @@ Image<float> label_region_field(const GBuffers& g, std::uint8_t label) {
                 std::to_string(h));
   // Below the level by one float step: a no-hit pixel never lies inside, a pixel of the label always does,
   // whatever the coverage says (they only disagree for inconsistent buffers). Without coverage the field is
-  // the binary label mask.
+  // the binary label mask. A pixel of another label with coverage b reads 1 - b: then the line between two
+  // labels' pixels is the same line seen from either side (a + b - 1 splits the same way), and the small
+  // kOverlap pushes each region a tenth of a pixel past it, so abutting layers leave no hairline of paper.
+  constexpr float kOverlap = 0.1f;
   const float below = std::nextafter(0.5f, 0.0f);
   Image<float> f(w, h, 0.0f);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::uint8_t l = g.label(x, y);
-      if (l != 0 && l != label) continue;  // another label: 0, the line runs between the pixels
-      const float c = has_coverage ? g.coverage(x, y) : (l == label ? 1.0f : 0.0f);
+      const float c = has_coverage ? g.coverage(x, y) : (l != 0 ? 1.0f : 0.0f);
       if (l == label)
         f(x, y) = std::isnan(c) ? 0.5f : std::clamp(c, 0.5f, 1.0f);
+      else if (l != 0)
+        f(x, y) = std::isnan(c) ? 0.0f : std::clamp(1.0f - c + kOverlap, 0.0f, below);
       else
         f(x, y) = std::isnan(c) ? 0.0f : std::clamp(c, 0.0f, below);
     }

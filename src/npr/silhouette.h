@@ -11,8 +11,10 @@
 namespace siv {
 
 // The field f whose 0.5 level line bounds the pixels whose label is `label`: f = coverage where the pixel
-// has this label or no hit at all (so against the background the line is the smooth silhouette), and 0
-// where it hit another label (so between labels the line runs between the pixels). Outside the image f = 0.
+// has this label or no hit at all (so against the background the line is the smooth silhouette), and
+// 1 - coverage + 0.1 (below 0.5) where it hit another label, so the line between two labels is one line
+// whichever side it is traced from, each region reaching a tenth of a pixel past it (no paper seam between
+// abutting layers). Outside the image f = 0.
 // Pixels of the label read at least 0.5 and no-hit pixels below it, so the region holds exactly the label's
 // pixel centres (up to zero-area pieces) even where the coverage disagrees; empty coverage reads as the
 // binary label mask. Throws Error for label 0 (no hit) and for a coverage image of another size.

@@ -205,7 +205,7 @@ TEST_CASE("A ring gives an outer boundary and a hole of opposite turns, even-odd
   CHECK(point_in(clip, c + Vec2{0.5 * (r_in + r_out), 0}));
 }
 
-TEST_CASE("Two labels side by side meet between their pixels and do not overlap", "[silhouette]") {
+TEST_CASE("Two labels side by side share one boundary, each reaching a tenth of a pixel past it", "[silhouette]") {
   // One disc; its left half hit label 1, its right half label 2.
   const Vec2 c{20.0, 16.0};
   const double r = 12.3;
@@ -216,8 +216,8 @@ TEST_CASE("Two labels side by side meet between their pixels and do not overlap"
       if (g.label(x, y) == 1) g.label(x, y) = 2;
 
   const siv::Image<float> f1 = siv::label_region_field(g, 1);
-  CHECK(f1(25, 16) == 0.0f);  // the other label's pixel
-  CHECK(f1(10, 16) == 1.0f);  // deep inside
+  CHECK(f1(25, 16) == Approx(0.1f));  // the other label's pixel, coverage 1: 1 - 1 + 0.1
+  CHECK(f1(10, 16) == 1.0f);          // deep inside
   CHECK(g.label(7, 16) == 0);
   CHECK(f1(7, 16) == g.coverage(7, 16));  // no hit: the coverage
   CHECK(f1(7, 16) > 0.3f);
@@ -226,26 +226,22 @@ TEST_CASE("Two labels side by side meet between their pixels and do not overlap"
   const ClipPath a = siv::label_region_clip(g, 1), b = siv::label_region_clip(g, 2);
   REQUIRE(a.subpaths.size() == 1);
   REQUIRE(b.subpaths.size() == 1);
-  double a_max_x = -1, b_min_x = 1e9;
-  for (const Vec2& p : a.subpaths[0].points) {
-    a_max_x = std::max(a_max_x, p.x());
-    // Where both sides are fully covered the boundary is exactly the pixel border x = 20.
-    if (std::abs(p.y() - c.y()) < 8 && p.x() > 19) CHECK(p.x() == Approx(20.0).margin(1e-12));
-  }
-  for (const Vec2& p : b.subpaths[0].points) {
-    b_min_x = std::min(b_min_x, p.x());
-    if (std::abs(p.y() - c.y()) < 8 && p.x() < 21) CHECK(p.x() == Approx(20.0).margin(1e-12));
-  }
-  CHECK(a_max_x <= 20.0 + 1e-12);
-  CHECK(b_min_x >= 20.0 - 1e-12);
-  // No point lies in both regions; the two together are nearly the disc (thin slivers at the silhouette where
-  // the coverage is below 1 on both sides of the border).
+  // Where both sides are fully covered the crossing lies 0.5 / 0.9 px past the pixel centre 19.5 (or 20.5).
+  const double reach = 0.5 / 0.9;
+  for (const Vec2& p : a.subpaths[0].points)
+    if (std::abs(p.y() - c.y()) < 8 && p.x() > 19) CHECK(p.x() == Approx(19.5 + reach).margin(1e-6));
+  for (const Vec2& p : b.subpaths[0].points)
+    if (std::abs(p.y() - c.y()) < 8 && p.x() < 21) CHECK(p.x() == Approx(20.5 - reach).margin(1e-6));
+  // The overlap stays within the thin band around x = 20; inside the disc no point is in neither region.
   for (double y = 0.05; y < 32; y += 0.1)
-    for (double x = 0.05; x < 40; x += 0.1) CHECK_FALSE((point_in(a, {x, y}) && point_in(b, {x, y})));
+    for (double x = 0.05; x < 40; x += 0.1) {
+      const bool in_a = point_in(a, {x, y}), in_b = point_in(b, {x, y});
+      if (in_a && in_b) CHECK(std::abs(x - 20.0) < 0.06);
+      if (std::hypot(x - c.x(), y - c.y()) < r - 1) CHECK((in_a || in_b));
+    }
   const double exact = std::numbers::pi * r * r;
-  CHECK(area(a) + area(b) < exact);
   CHECK(area(a) + area(b) > 0.99 * exact);
-  CHECK(std::abs(area(a) - area(b)) < 1e-9);  // mirror images
+  CHECK(std::abs(area(a) - area(b)) < 1e-6);  // mirror images
 }
 
 TEST_CASE("A region on the image border closes along the border", "[silhouette]") {
