@@ -40,9 +40,13 @@ Affine2 page_from_image(const Style& style, int width_px, int height_px) {
   return Affine2{s, 0, 0, s, x0, y0};
 }
 
-std::string layer_name(const Style& style, int label, const std::string& technique) {
-  const LabelStyle ls = style.label_style(label);
-  return (ls.name.empty() ? "label " + std::to_string(label) : ls.name) + "/" + technique;
+std::string layer_name(const Style& style, const Segmentation& segmentation, int label, const std::string& technique) {
+  std::string name = style.label_style(label).name;
+  if (name.empty())
+    for (const Segment& s : segmentation.segments)
+      if (s.interest_label == label) name += (name.empty() ? "" : "+") + s.name;
+  if (name.empty()) name = "label " + std::to_string(label);
+  return name + "/" + technique;
 }
 
 Illustration illustrate(const Volume& volume, const Segmentation& segmentation, const Camera& camera, const Style& style,
@@ -59,6 +63,7 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
   rp.drawn_labels = drawn;
   rp.surface = style.gbuffer.surface;
   rp.mask_sigma_voxels = style.gbuffer.mask_sigma_voxels;
+  rp.normal_sigma_voxels = style.gbuffer.normal_sigma_voxels;
   rp.step_voxels = style.gbuffer.step_voxels;
   rp.gradient = style.gbuffer.gradient;
   rp.normals = style.gbuffer.normals;
@@ -86,11 +91,13 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
     const int label = drawn[i];
     const LabelStyle ls = style.label_style(label);
     if (ls.shading) {
-      const std::string name = layer_name(style, label, "shading");
+      const std::string name = layer_name(style, segmentation, label, "shading");
       const auto l8 = static_cast<std::uint8_t>(label);
-      out.techniques.push_back({name, shading_image(out.gbuffers, out.light, l8, *ls.shading, style.shading)});
       Layer layer = shading_layer(out.gbuffers, out.light, l8, *ls.shading, style.shading, name);
-      if (layer.raster) out.drawing.layers.push_back(std::move(layer));
+      if (layer.raster) {  // labels with no pixel in view get no layer and no image
+        out.techniques.push_back({name, shading_image(out.gbuffers, out.light, l8, *ls.shading, style.shading)});
+        out.drawing.layers.push_back(std::move(layer));
+      }
     }
     report("techniques", static_cast<double>(i + 1) / static_cast<double>(drawn.size()));
   }

@@ -53,8 +53,8 @@ using StageProgressFn = std::function<void(const std::string& stage, double frac
 Illustration illustrate(const Volume& volume, const Segmentation& segmentation, const Camera& camera,
                         const Style& style, const StageProgressFn& progress = {});
 
-// The layer name of a label's technique: "<label name>/<technique>", the label's name from the style or
-// else "label N".
-std::string layer_name(const Style& style, int label, const std::string& technique);
+// The layer name of a label's technique: "<label name>/<technique>". The label's name is the style's, else
+// the names of the segments that carry the label joined by "+" ("skull+jaw"), else "label N".
+std::string layer_name(const Style& style, const Segmentation& segmentation, int label, const std::string& technique);
 
 }  // namespace siv

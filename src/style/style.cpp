@@ -95,13 +95,14 @@ PageStyle read_page(const Reader& r, const json& v) {
 GBufferStyle read_gbuffer(const Reader& r, const json& v) {
   r.expect_object(v, "gbuffer");
   r.only_keys(v, "gbuffer",
-              {"size_px", "surface", "mask_sigma_voxels", "step_voxels", "gradient", "normals"});
+              {"size_px", "surface", "mask_sigma_voxels", "normal_sigma_voxels", "step_voxels", "gradient", "normals"});
   GBufferStyle g;
   if (const json* s = Reader::optional(v, "size_px"))
     g.size_px = static_cast<int>(r.integer(*s, "gbuffer.size_px", 16, 16384));
   if (const json* s = Reader::optional(v, "surface"))
     g.surface = r.name<SurfaceMode>(*s, "gbuffer.surface", surface_mode_from_name, {"subvoxel", "nearest"});
   r.read_number(v, "gbuffer", "mask_sigma_voxels", g.mask_sigma_voxels);
+  r.read_number(v, "gbuffer", "normal_sigma_voxels", g.normal_sigma_voxels);
   r.read_number(v, "gbuffer", "step_voxels", g.step_voxels);
   if (const json* s = Reader::optional(v, "gradient"))
     g.gradient = r.name<GradientMethod>(*s, "gbuffer.gradient", gradient_method_from_name,
@@ -111,6 +112,7 @@ GBufferStyle read_gbuffer(const Reader& r, const json& v) {
   // The ranges are the ray caster's own.
   RaycastParams check;
   check.mask_sigma_voxels = g.mask_sigma_voxels;
+  check.normal_sigma_voxels = g.normal_sigma_voxels;
   check.step_voxels = g.step_voxels;
   check_raycast_params(check, r.file, "gbuffer");
   return g;
@@ -305,6 +307,7 @@ nlohmann::json style_to_json(const Style& s) {
   j["gbuffer"] = {{"size_px", s.gbuffer.size_px},
                   {"surface", std::string(surface_mode_name(s.gbuffer.surface))},
                   {"mask_sigma_voxels", s.gbuffer.mask_sigma_voxels},
+                  {"normal_sigma_voxels", s.gbuffer.normal_sigma_voxels},
                   {"step_voxels", s.gbuffer.step_voxels},
                   {"gradient", std::string(gradient_method_name(s.gbuffer.gradient))},
                   {"normals", std::string(normal_source_name(s.gbuffer.normals))}};

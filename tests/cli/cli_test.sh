@@ -164,5 +164,67 @@ check "no output when the segmentation is bad" test ! -e "$tmp/bad7.seg.nrrd"
 run segment "$ct" --segmentation "$tmp/u16.raw" --tolerance 5 --grow 1,1,1 -o "$tmp/bad8.seg.nrrd"
 check "a file that is not a segmentation exits 2" rc_is 2
 
+# siv demo and siv render: the sample CT's illustration, its files, and bad input
+run demo "$tmp/demo" --size 256 --quiet
+check "demo exits 0" rc_is 0
+check "demo writes the PNG" test -s "$tmp/demo/cranium.png"
+check "demo writes the PDF" test -s "$tmp/demo/cranium.pdf"
+check "demo writes the SVG" test -s "$tmp/demo/cranium.svg"
+check "demo writes the segmentation" test -s "$tmp/demo/cranium.seg.nrrd"
+check "demo writes the session" test -s "$tmp/demo/cranium.session.json"
+check "demo's PNG is a PNG" grep -qa "PNG" "$tmp/demo/cranium.png"
+check "demo's PDF is a PDF" grep -qa "%PDF-" "$tmp/demo/cranium.pdf"
+check "demo reports the shading layers" out_has "2 rasters"
+check "the session holds the camera" grep -q '"rotation_wxyz"' "$tmp/demo/cranium.session.json"
+check "the session holds the style" grep -q '"siv-style"' "$tmp/demo/cranium.session.json"
+run demo "$tmp/demo" --size 256 --quiet
+check "demo refuses to overwrite" rc_is 2
+check "demo says how to overwrite" err_has "--force"
+
+run render --session "$tmp/demo/cranium.session.json" -o "$tmp/again.png" -o "$tmp/again.eps" -q
+check "render from the session exits 0" rc_is 0
+check "render writes every output in one pass" test -s "$tmp/again.png" -a -s "$tmp/again.eps"
+check "render from the session gives the demo's PNG" cmp -s "$tmp/again.png" "$tmp/demo/cranium.png"
+run render --volume "$ct" --segmentation "$tmp/demo/cranium.seg.nrrd" --style default --view left --size 128 \
+  -o "$tmp/left.svg" --dump-buffers "$tmp/buffers" --save-camera "$tmp/left.camera.json" -q
+check "render with a preset and a view exits 0" rc_is 0
+for f in depth normal labels coverage light light_blurred skull_shading; do
+  check "dump-buffers writes $f.png" test -s "$tmp/buffers/$f.png"
+done
+check "the camera is saved" grep -q '"width_px": 128' "$tmp/left.camera.json"
+run render --volume "$ct" --segmentation "$tmp/demo/cranium.seg.nrrd" --camera "$tmp/left.camera.json" -o "$tmp/left2.svg" -q
+check "render with a saved camera exits 0" rc_is 0
+check "the saved camera gives the same SVG" cmp -s "$tmp/left.svg" "$tmp/left2.svg"
+
+run render --session "$tmp/demo/cranium.session.json" -o "$tmp/x.tiff"
+check "an unknown output format exits 2" rc_is 2
+check "the error names the output" err_has "x.tiff"
+run render --session "$tmp/demo/cranium.session.json" -o "$tmp/again.png"
+check "render refuses to overwrite" rc_is 2
+run render --session "$tmp/demo/cranium.session.json" --style nosuchstyle -o "$tmp/s.png"
+check "an unknown style exits 2" rc_is 2
+check "the error lists the presets" err_has "default"
+printf '{"format": "siv-style", "light": {"theta_deg": 90, "brightness": 2}}' >"$tmp/badstyle.json"
+run render --session "$tmp/demo/cranium.session.json" --style "$tmp/badstyle.json" -o "$tmp/s.png"
+check "a style with an unknown key exits 2" rc_is 2
+check "the error names the file and the key" err_has "badstyle.json: light.brightness"
+check "no output for a bad style" test ! -e "$tmp/s.png"
+printf '{"format": "siv-style", "shading": {"shade_maximum": 1.5}}' >"$tmp/badstyle2.json"
+run render --session "$tmp/demo/cranium.session.json" --style "$tmp/badstyle2.json" -o "$tmp/s.png"
+check "an out-of-range style value exits 2" rc_is 2
+check "the error names shading.shade_maximum" err_has "shading.shade_maximum"
+run render --session "$tmp/demo/cranium.session.json" --view sideways -o "$tmp/s.png"
+check "an unknown view exits 2" rc_is 2
+printf '{"rotation_wxyz": [1, 1, 0, 0]}' >"$tmp/badcam.json"
+run render --session "$tmp/demo/cranium.session.json" --camera "$tmp/badcam.json" -o "$tmp/s.png"
+check "a camera that is not a rotation exits 2" rc_is 2
+check "the error names the camera's key" err_has "camera.rotation_wxyz"
+run render --volume "$ct" -o "$tmp/s.png"
+check "render without a segmentation exits 2" rc_is 2
+check "the error names --segmentation" err_has "--segmentation"
+run render --volume "$ct" --segmentation "$ct" -o "$tmp/s.png"
+check "a CT given as the segmentation exits 2" rc_is 2
+check "no output after any of the bad renders" test ! -e "$tmp/s.png"
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -100,6 +100,7 @@ Style random_style(Pcg32& rng) {
   s.gbuffer.size_px = 16 + static_cast<int>(rng.next_u32() % (16384 - 16 + 1));
   s.gbuffer.surface = rng.uniform() < 0.5 ? SurfaceMode::Subvoxel : SurfaceMode::Nearest;
   s.gbuffer.mask_sigma_voxels = rng.uniform(0, 3);
+  s.gbuffer.normal_sigma_voxels = rng.uniform(0, 4);
   s.gbuffer.step_voxels = rng.uniform(0.01, 1);
   s.gbuffer.gradient = rng.uniform() < 0.5 ? GradientMethod::Regression : GradientMethod::CentralDifference;
   s.gbuffer.normals = rng.uniform() < 0.5 ? NormalSource::Mask : NormalSource::Volume;
@@ -181,7 +182,7 @@ TEST_CASE("A style written to JSON reads back equal", "[style]") {
          {"format", "version", "page", "background", "gbuffer", "light", "shading", "labels"})
       CHECK(j.contains(key));
     CHECK(j["page"].size() == 4);
-    CHECK(j["gbuffer"].size() == 6);
+    CHECK(j["gbuffer"].size() == 7);
     CHECK(j["light"].size() == 8);
     CHECK(j["labels"]["default"].contains("draw"));
     CHECK(j["labels"]["default"].contains("shading"));
@@ -302,6 +303,7 @@ TEST_CASE("Values out of range name the key path", "[style]") {
       {"gbuffer.size_px", -1},
       {"gbuffer.size_px", std::numeric_limits<std::uint64_t>::max()},
       {"gbuffer.mask_sigma_voxels", 3.5},
+      {"gbuffer.normal_sigma_voxels", 4.5},
       {"gbuffer.step_voxels", 0},
       {"gbuffer.step_voxels", 1.5},
       {"light.theta_deg", 181},
