@@ -28,6 +28,7 @@ add_executable(siv_tests
   npr/silhouette_test.cpp
   npr/shading_test.cpp
   style/style_test.cpp
+  illustrate/illustrate_test.cpp
   support/test_paths.cpp
   support/test_volumes.cpp
 )

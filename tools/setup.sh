@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SIV set-up, the README's first command: installs the Debian 12 packages that are missing (needs root or
 # sudo; non-interactive; does nothing when all are there), configures and builds a Release build in
-# build/, makes the sample CT (share/sample/cranium.nrrd) and runs SIV's main job on it.
+# build/, makes the sample CT (share/sample/cranium.nrrd) and runs SIV's main job on it: siv demo renders
+# the default illustration of the sample CT into siv-demo/.
 # Extra CMake arguments may be given in SIV_CMAKE_ARGS (CI passes -DSIV_WERROR=ON).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,3 +37,6 @@ fi
 
 echo
 build/cli/siv info share/sample/cranium.nrrd
+echo
+# SIV's main job: segment the sample CT and render the default illustration (PNG, PDF, SVG) into siv-demo/.
+build/cli/siv demo siv-demo --force
