@@ -51,16 +51,28 @@ std::vector<std::byte> grey_png(const Image<float>& image, bool invert) {
   return render::encode_grey_png(g, image.width(), image.height(), image.width(), kDumpDpi);
 }
 
-// Depth: near white, far dark grey, no hit black.
+// Depth: near white, far dark grey (between the 1st and 99th percentiles of the hits, so a few far hits
+// through an opening do not flatten the rest), no hit black.
 std::vector<std::byte> depth_png(const GBuffers& g) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  std::vector<float> depths;
   for (int y = 0; y < g.height(); ++y)
     for (int x = 0; x < g.width(); ++x)
-      if (g.is_hit(x, y)) lo = std::min(lo, double(g.depth_mm(x, y))), hi = std::max(hi, double(g.depth_mm(x, y)));
+      if (g.is_hit(x, y)) depths.push_back(g.depth_mm(x, y));
+  double lo = 0, hi = 1;
+  if (!depths.empty()) {
+    const auto at = [&](double q) {
+      auto it = depths.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(depths.size() - 1));
+      std::nth_element(depths.begin(), it, depths.end());
+      return static_cast<double>(*it);
+    };
+    lo = at(0.01);
+    hi = at(0.99);
+  }
   Image<float> img(g.width(), g.height(), 0.0f);
   for (int y = 0; y < g.height(); ++y)
     for (int x = 0; x < g.width(); ++x)
-      if (g.is_hit(x, y)) img(x, y) = static_cast<float>(1 - 0.85 * (g.depth_mm(x, y) - lo) / std::max(hi - lo, 1e-9));
+      if (g.is_hit(x, y))
+        img(x, y) = static_cast<float>(1 - 0.85 * std::clamp((g.depth_mm(x, y) - lo) / std::max(hi - lo, 1e-9), 0.0, 1.0));
   return grey_png(img, false);
 }
 
