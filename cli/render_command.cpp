@@ -1,6 +1,7 @@
 // `siv render`: volume + segmentation + style + camera -> PNG, PDF, SVG, PS, EPS in one pass, optionally with
 // the intermediate images (--dump-buffers). `siv demo`: segments the sample CT with a scripted session and
 // renders the default style, the README's first picture.
+#include <cmath>
 #include <iostream>
 
 #include "buffer_dump.h"
@@ -105,7 +106,11 @@ int run_render(const RenderArgs& a) {
     camera.width_px = std::max(1, static_cast<int>(std::lround(camera.width_px * s)));
     camera.height_px = std::max(1, static_cast<int>(std::lround(camera.height_px * s)));
   }
-  if (a.perspective) camera.projection = Projection::Perspective;
+  if (a.perspective && camera.projection == Projection::Orthographic) {
+    // Keep the framing: the look-at plane shows the same extent, seen from far enough back.
+    camera.projection = Projection::Perspective;
+    camera.distance_mm = 0.5 * camera.extent_mm / std::tan(0.5 * camera.fov_deg * 3.14159265358979323846 / 180);
+  }
   if (!a.save_camera.empty()) refuse_overwrite(a.save_camera, a.force);
 
   const Illustration ill = run_pipeline(volume, seg, camera, style, a.quiet);
