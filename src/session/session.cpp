@@ -260,11 +260,15 @@ Session read_session(const std::filesystem::path& path) {
     for (std::size_t i = 0; i < ops->size(); ++i)
       s.operations.push_back(read_operation(r, (*ops)[i], "operations[" + std::to_string(i) + "]"));
   }
-  for (const char* key : {"camera", "style"})
-    if (const json* v = r.optional(root, key)) {
-      if (!v->is_object() && !v->is_null()) r.fail(key, std::string("must be an object or null, found ") + Reader::type_name(*v));
-      (std::string_view(key) == "camera" ? s.camera : s.style) = *v;
-    }
+  if (const json* v = r.optional(root, "camera")) {
+    if (!v->is_object() && !v->is_null()) r.fail("camera", std::string("must be an object or null, found ") + Reader::type_name(*v));
+    s.camera = *v;
+  }
+  if (const json* v = r.optional(root, "style")) {
+    if (!v->is_object() && !v->is_null() && !v->is_string())
+      r.fail("style", std::string("must be an object, a preset's name or null, found ") + Reader::type_name(*v));
+    s.style = *v;
+  }
   return s;
 }
 
@@ -284,9 +288,9 @@ std::string session_json_text(const Session& s, const std::filesystem::path& fol
 void write_session(const Session& s, const std::filesystem::path& path) {
   if (s.volume.empty()) throw InputError(path, "volume", "a session needs the volume's path");
   for (std::size_t i = 0; i < s.operations.size(); ++i) check_operation(s.operations[i], path, "operations[" + std::to_string(i) + "]");
-  for (const auto* v : {&s.camera, &s.style})
-    if (!v->is_null() && !v->is_object())
-      throw InputError(path, v == &s.camera ? "camera" : "style", "must be an object or null");
+  if (!s.camera.is_null() && !s.camera.is_object()) throw InputError(path, "camera", "must be an object or null");
+  if (!s.style.is_null() && !s.style.is_object() && !s.style.is_string())
+    throw InputError(path, "style", "must be an object, a preset's name or null");
   std::vector<std::byte> bytes;
   append_text(bytes, session_json_text(s, path.parent_path()));
   write_file_atomic(path, bytes);

@@ -1,6 +1,6 @@
 // A session file (JSON): the volume, the segmentation file, the grow and edit operations in the order they
 // took effect (so a segmentation can be replayed and reviewed; undone operations are not in the list), and
-// the camera and style, kept opaque here and written back unchanged. Thesis 5.3: the segmentation steps.
+// the camera and style, kept as JSON here (camera.h and style.h read them) and written back unchanged. Thesis 5.3: the segmentation steps.
 #pragma once
 
 #include <array>
@@ -72,8 +72,8 @@ struct Session {
   std::filesystem::path volume;        // the scanned volume (required)
   std::filesystem::path segmentation;  // the segmentation file; empty = none yet
   std::vector<Operation> operations;   // in the order they took effect
-  nlohmann::json camera;               // opaque for now: null or an object, kept as read
-  nlohmann::json style;                // opaque for now: null or an object, kept as read
+  nlohmann::json camera;               // null or a camera object (camera_from_json reads it), kept as read
+  nlohmann::json style;                // null, a style object (parse_style) or a preset name/path (string)
   friend bool operator==(const Session&, const Session&) = default;
 };
 

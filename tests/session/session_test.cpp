@@ -154,6 +154,7 @@ TEST_CASE("Session errors name the JSON path of the problem", "[session]") {
       {R"({"format": "siv-session", "version": 1, "volume": 3})", "volume"},
       {R"({"format": "siv-session", "version": 1, "volume": "ct.nrrd", "cameras": {}})", "cameras"},
       {R"({"format": "siv-session", "version": 1, "volume": "ct.nrrd", "camera": 5})", "camera"},
+      {R"({"format": "siv-session", "version": 1, "volume": "ct.nrrd", "style": 5})", "style"},
       {R"({"format": "siv-session", "version": 1, "volume": "ct.nrrd", "operations": {}})", "operations"},
       {R"({"format": "siv-session", "version": 1, "volume": "ct.nrrd", "style": {"a": 1, "a": 2}})", "style.a"},
       {R"([1, 2])", ""},
