@@ -22,6 +22,10 @@ constexpr float kEmpty = 1e-4f;       // mask values at or below this count as e
 constexpr int kTileRows = 8;          // rows per work item (fixed tiles: the result never depends on threads)
 constexpr int kBisections = 14;       // bisection steps: the crossing to step / 16384
 constexpr double kPeakSearchVoxels = 2;  // after a hit, look this far on for the mask's peak (coverage)
+// Isosurface mode (measured on partial-volume spheres, 0.8 x 0.8 x 2 mm voxels, raycast_test.cpp):
+constexpr float kLimiterGain = 3;  // F = min(E, clamp(gain N)): a cut lies at N = 1/6, ~0.58 voxel out; gain 2
+                                   // clipped E on the dome's top treads (0.51 mm off, against 0.18 with 3)
+constexpr float kRampWidthFactor = 3;  // w = factor |median in - median out|: E unclamped across the crossing cells
 
 // Integer voxel box [lo, hi] (inclusive).
 struct VoxelBox {
@@ -107,8 +111,82 @@ struct MaskGrid {
   }
 };
 
-MaskGrid build_mask(const Segmentation& seg, const std::vector<std::uint8_t>& table, const VoxelBox& drawn,
-                    const RaycastParams& params) {
+// The volume's values on the mask's sub-grid as floats (for NormalSource::Volume gradients).
+Array3<float> volume_on_subgrid(const Volume& volume, const MaskGrid& g) {
+  Array3<float> out(Size3{g.size.x(), g.size.y(), g.size.z()});
+  visit_voxels(volume, [&](const auto& a) {
+    for (int z = 0; z < g.size.z(); ++z)
+      for (int y = 0; y < g.size.y(); ++y)
+        for (int x = 0; x < g.size.x(); ++x) out(x, y, z) = static_cast<float>(a(x + g.lo.x(), y + g.lo.y(), z + g.lo.z()));
+  });
+  return out;
+}
+
+// Isosurface mode, per drawn segment: the boundary iso-value estimated from the volume (see raycast.h).
+struct IsoParams {
+  bool has_contrast = false;  // false: the segment's surface is its smoothed mask (no usable intensity edge)
+  float t = 0;                // iso-value, volume units
+  float sign = 1;             // +1: the inside is brighter than the outside
+  float inv_w = 0;            // 1 / ramp width, per volume unit
+};
+
+// The boundary pairs of every drawn segment: face-adjacent voxels a (in the segment) and b (in no drawn
+// segment). t is the midpoint of median v(a) and median v(b) (the median of the pair midpoints put the
+// partial-volume sphere 3-10 % further off), the ramp width w = kRampWidthFactor |median v(a) - median v(b)|.
+// A segment uses its iso-surface when the medians differ, at least half of its pairs straddle t the right way
+// round (not a clip plane or a hand-painted blob in uniform tissue), and the boundary values carry partial-volume
+// information: v(a) or v(b) spread over more than 1 % of the contrast between their quartiles (a binary
+// volume's staircase is better served by the smoothed mask).
+std::vector<IsoParams> iso_params(const Volume& volume, const Segmentation& seg, const std::vector<std::uint8_t>& table,
+                                  const VoxelBox& drawn) {
+  std::vector<IsoParams> out(65536);
+  std::vector<std::vector<float>> in(65536), outside(65536);
+  const Size3 n = seg.labels.size();
+  visit_voxels(volume, [&](const auto& a) {
+    for (int z = drawn.lo.z(); z <= drawn.hi.z(); ++z)
+      for (int y = drawn.lo.y(); y <= drawn.hi.y(); ++y)
+        for (int x = drawn.lo.x(); x <= drawn.hi.x(); ++x) {
+          const std::uint16_t id = seg.labels(x, y, z);
+          if (!table[id]) continue;
+          const auto va = static_cast<float>(a(x, y, z));
+          const int nb[6][3] = {{x - 1, y, z}, {x + 1, y, z}, {x, y - 1, z}, {x, y + 1, z}, {x, y, z - 1}, {x, y, z + 1}};
+          for (const auto& c : nb) {
+            if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] >= n.x || c[1] >= n.y || c[2] >= n.z) continue;
+            if (table[seg.labels(c[0], c[1], c[2])]) continue;
+            const auto vb = static_cast<float>(a(c[0], c[1], c[2]));
+            if (!std::isfinite(va) || !std::isfinite(vb)) continue;
+            in[id].push_back(va);
+            outside[id].push_back(vb);
+          }
+        }
+  });
+  const auto quantile = [](std::vector<float> v, double q) {
+    const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + k, v.end());
+    return v[static_cast<std::size_t>(k)];
+  };
+  const auto median = [&](const std::vector<float>& v) { return quantile(v, 0.5); };
+  const auto iqr = [&](const std::vector<float>& v) { return quantile(v, 0.75) - quantile(v, 0.25); };
+  for (std::size_t id = 1; id < in.size(); ++id) {
+    if (in[id].size() < 8) continue;
+    const float m_in = median(in[id]), m_out = median(outside[id]);
+    const float contrast = std::abs(m_in - m_out);
+    if (!(contrast > 1e-4f * std::max({1.0f, std::abs(m_in), std::abs(m_out)}))) continue;
+    IsoParams& p = out[id];
+    p.sign = m_in > m_out ? 1.0f : -1.0f;
+    p.t = 0.5f * (m_in + m_out);
+    p.inv_w = 1.0f / (kRampWidthFactor * contrast);
+    std::size_t straddle = 0;
+    for (std::size_t i = 0; i < in[id].size(); ++i)
+      straddle += p.sign * (in[id][i] - p.t) > 0 && p.sign * (outside[id][i] - p.t) < 0;
+    const bool is_partial_volume = std::max(iqr(in[id]), iqr(outside[id])) > 0.01f * contrast;
+    p.has_contrast = 2 * straddle >= in[id].size() && is_partial_volume;
+  }
+  return out;
+}
+
+MaskGrid build_mask(const Volume& volume, const Segmentation& seg, const std::vector<std::uint8_t>& table,
+                    const VoxelBox& drawn, const RaycastParams& params) {
   const Size3 n = seg.labels.size();
   const int margin = static_cast<int>(std::ceil(3 * std::max(params.mask_sigma_voxels, params.normal_sigma_voxels))) + 2;
   MaskGrid g;
@@ -121,15 +199,77 @@ MaskGrid build_mask(const Segmentation& seg, const std::vector<std::uint8_t>& ta
       for (int x = 0; x < g.size.x(); ++x)
         g.mask(x, y, z) = table[seg.labels(x + g.lo.x(), y + g.lo.y(), z + g.lo.z())] ? 1.0f : 0.0f;
   if (params.surface == SurfaceMode::Nearest) g.binary = g.mask;
-  if (params.normal_sigma_voxels != params.mask_sigma_voxels) {
+  if (params.normal_sigma_voxels != params.mask_sigma_voxels && params.surface != SurfaceMode::Isosurface) {
     g.for_normals = g.mask;
     const std::vector<float> kernel = gaussian_kernel(params.normal_sigma_voxels);
     if (kernel.size() > 1)
       for (int axis = 0; axis < 3; ++axis) blur_axis(g.for_normals, axis, kernel);
   }
+  // Isosurface mode: each voxel's owner, itself if drawn, else a drawn segment within a few face steps.
+  std::vector<IsoParams> iso;
+  Array3<std::uint16_t> owner;
+  if (params.surface == SurfaceMode::Isosurface) {
+    iso = iso_params(volume, seg, table, drawn);
+    owner = Array3<std::uint16_t>(Size3{g.size.x(), g.size.y(), g.size.z()}, 0);
+    for (int z = 0; z < g.size.z(); ++z)
+      for (int y = 0; y < g.size.y(); ++y)
+        for (int x = 0; x < g.size.x(); ++x) {
+          const std::uint16_t id = seg.labels(x + g.lo.x(), y + g.lo.y(), z + g.lo.z());
+          if (table[id]) owner(x, y, z) = id;
+        }
+    const int passes = std::max(2, static_cast<int>(std::ceil(3 * params.mask_sigma_voxels)));
+    for (int pass = 0; pass < passes; ++pass) {
+      const Array3<std::uint16_t> before = owner;
+      for (int z = 0; z < g.size.z(); ++z)
+        for (int y = 0; y < g.size.y(); ++y)
+          for (int x = 0; x < g.size.x(); ++x) {
+            if (before(x, y, z)) continue;
+            const int nb[6][3] = {{x - 1, y, z}, {x + 1, y, z}, {x, y - 1, z}, {x, y + 1, z}, {x, y, z - 1}, {x, y, z + 1}};
+            for (const auto& c : nb) {
+              if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] >= g.size.x() || c[1] >= g.size.y() || c[2] >= g.size.z()) continue;
+              if (const std::uint16_t id = before(c[0], c[1], c[2])) {
+                owner(x, y, z) = id;
+                break;
+              }
+            }
+          }
+    }
+  }
+
   const std::vector<float> kernel = gaussian_kernel(params.mask_sigma_voxels);
   if (kernel.size() > 1)
     for (int axis = 0; axis < 3; ++axis) blur_axis(g.mask, axis, kernel);
+
+  // Isosurface mode: the surface field F = min(E, clamp(2 N)), E the owner's ramp of the (equally smoothed)
+  // volume, N the smoothed mask; segments without contrast keep N.
+  if (params.surface == SurfaceMode::Isosurface) {
+    const Array3<float> v = volume_on_subgrid(volume, g);
+    for (int z = 0; z < g.size.z(); ++z)
+      for (int y = 0; y < g.size.y(); ++y)
+        for (int x = 0; x < g.size.x(); ++x) {
+          const std::uint16_t id = owner(x, y, z);
+          float& f = g.mask(x, y, z);
+          if (!id) {
+            f = 0;
+            continue;
+          }
+          const IsoParams& p = iso[id];
+          if (!p.has_contrast) continue;
+          const float e = std::clamp(0.5f + p.sign * (v(x, y, z) - p.t) * p.inv_w, 0.0f, 1.0f);
+          f = std::min(e, std::clamp(kLimiterGain * f, 0.0f, 1.0f));
+        }
+    // Normals: the gradient of F itself (its level set is the surface: the mask's normals keep the slices'
+    // terraces, 22 deg off on the partial-volume sphere against 5 from F), smoothed on to normal_sigma in all.
+    const double extra = params.normal_sigma_voxels > params.mask_sigma_voxels
+                             ? std::sqrt(params.normal_sigma_voxels * params.normal_sigma_voxels -
+                                         params.mask_sigma_voxels * params.mask_sigma_voxels)
+                             : 0.0;
+    const std::vector<float> normal_kernel = gaussian_kernel(extra);
+    if (normal_kernel.size() > 1) {
+      g.for_normals = g.mask;
+      for (int axis = 0; axis < 3; ++axis) blur_axis(g.for_normals, axis, normal_kernel);
+    }
+  }
 
   // Bricks that hold any mask above kEmpty, or whose neighbour voxel one step outside does (trilinear
   // interpolation inside a brick reads one voxel beyond it).
@@ -167,17 +307,6 @@ double volume_value(const Volume& volume, const Eigen::Vector3d& p) {
     const double c01 = v(x0, y0, z1) * (1 - fx) + v(x1, y0, z1) * fx, c11 = v(x0, y1, z1) * (1 - fx) + v(x1, y1, z1) * fx;
     return (c00 * (1 - fy) + c10 * fy) * (1 - fz) + (c01 * (1 - fy) + c11 * fy) * fz;
   });
-}
-
-// The volume's values on the mask's sub-grid as floats (for NormalSource::Volume gradients).
-Array3<float> volume_on_subgrid(const Volume& volume, const MaskGrid& g) {
-  Array3<float> out(Size3{g.size.x(), g.size.y(), g.size.z()});
-  visit_voxels(volume, [&](const auto& a) {
-    for (int z = 0; z < g.size.z(); ++z)
-      for (int y = 0; y < g.size.y(); ++y)
-        for (int x = 0; x < g.size.x(); ++x) out(x, y, z) = static_cast<float>(a(x + g.lo.x(), y + g.lo.y(), z + g.lo.z()));
-  });
-  return out;
 }
 
 // The ray's parameter interval inside the axis-aligned box [lo, hi] (voxel space; t in the ray's units).
@@ -381,7 +510,7 @@ GBuffers raycast(const Volume& volume, const Segmentation& segmentation, const C
     if (params.progress) params.progress(1.0);
     return out;
   }
-  const MaskGrid grid = build_mask(segmentation, table, drawn, params);
+  const MaskGrid grid = build_mask(volume, segmentation, table, drawn, params);
   Array3<float> volume_field;
   if (params.normals == NormalSource::Volume) volume_field = volume_on_subgrid(volume, grid);
 
@@ -441,8 +570,16 @@ void check_raycast_params(const RaycastParams& p, const std::filesystem::path& f
 
 namespace siv {
 
-std::string_view surface_mode_name(SurfaceMode m) { return m == SurfaceMode::Subvoxel ? "subvoxel" : "nearest"; }
+std::string_view surface_mode_name(SurfaceMode m) {
+  switch (m) {
+    case SurfaceMode::Isosurface: return "isosurface";
+    case SurfaceMode::Subvoxel: return "subvoxel";
+    case SurfaceMode::Nearest: return "nearest";
+  }
+  return "?";
+}
 std::optional<SurfaceMode> surface_mode_from_name(std::string_view name) {
+  if (name == "isosurface") return SurfaceMode::Isosurface;
   if (name == "subvoxel") return SurfaceMode::Subvoxel;
   if (name == "nearest") return SurfaceMode::Nearest;
   return std::nullopt;

@@ -21,8 +21,13 @@
 
 namespace siv {
 
-enum class SurfaceMode { Subvoxel, Nearest };
-std::string_view surface_mode_name(SurfaceMode m);  // "subvoxel", "nearest"
+// Which surface the rays stop at.
+enum class SurfaceMode {
+  Isosurface,  // the drawn segments' boundary iso-surface in the volume's values (partial-volume accurate), see below
+  Subvoxel,    // the 0.5 crossing of the trilinear, smoothed drawn-segment mask
+  Nearest,     // the first drawn voxel (the thesis): stair-steps
+};
+std::string_view surface_mode_name(SurfaceMode m);  // "isosurface", "subvoxel", "nearest"
 std::optional<SurfaceMode> surface_mode_from_name(std::string_view name);
 
 // Where the normal buffer's normals come from.
@@ -38,7 +43,7 @@ using ProgressFn = std::function<void(double fraction)>;
 
 struct RaycastParams {
   std::vector<int> drawn_labels;               // interest labels whose segments stop rays; empty = all
-  SurfaceMode surface = SurfaceMode::Subvoxel;
+  SurfaceMode surface = SurfaceMode::Isosurface;
   double mask_sigma_voxels = 0.6;              // Gaussian smoothing of the mask before interpolation, voxels; 0..3
   double normal_sigma_voxels = 1.2;            // smoothing of the mask whose gradient gives normals, voxels; 0..4
                                                // (wider than the surface's: terraces of coarse slices vanish)

@@ -30,6 +30,19 @@ std::pair<Volume, Segmentation> segmented(const Shape& shape, const PhantomParam
   return {std::move(v), std::move(s)};
 }
 
+// Segment id `id` gets the voxels of `v` above the midpoint of `params` for which keep(world point) holds.
+template <class Keep>
+void threshold_into(Segmentation& s, const Volume& v, const PhantomParams& params, std::uint16_t id, Keep&& keep) {
+  const Size3 n = s.labels.size();
+  const Eigen::Affine3d world_from_voxel_ = v.world_from_voxel();
+  for (std::int64_t z = 0; z < n.z; ++z)
+    for (std::int64_t y = 0; y < n.y; ++y)
+      for (std::int64_t x = 0; x < n.x; ++x)
+        if (v.value(x, y, z) > 0.5 * (params.inside_value + params.outside_value) &&
+            keep(Eigen::Vector3d(world_from_voxel_ * Eigen::Vector3d(double(x), double(y), double(z)))))
+          s.labels(x, y, z) = id;
+}
+
 // Distance along the ray to the sphere, or NaN if it misses.
 double ray_sphere(const Ray& r, const Sphere& s) {
   const Eigen::Vector3d oc = r.origin_mm - s.centre_mm;
@@ -110,6 +123,7 @@ TEST_CASE("Sub-voxel surfaces match the analytic sphere at 8x magnification with
   const Camera cam = sphere_camera(sphere, ViewPreset::Anterior, 256, 32);
 
   RaycastParams sub;
+  sub.surface = SurfaceMode::Subvoxel;
   const GBuffers g = raycast(volume, seg, cam, sub);
   const SphereErrors e = compare_with_sphere(g, cam, sphere);
   INFO("sub-voxel: surface max " << e.surface_max << " mean " << e.surface_mean << " mm, depth max " << e.depth_max
@@ -262,4 +276,185 @@ TEST_CASE("Bad ray-casting parameters and mismatched segmentations are refused",
   other.size = {8, 8, 9};
   const Volume wrong = make_phantom(Sphere{{0, 0, 0}, 3}, other);
   CHECK_THROWS_WITH(raycast(wrong, seg, cam), Catch::Contains("size"));
+}
+
+// The isosurface mode (the default): the drawn segments' boundary iso-surface in the volume's values.
+
+namespace {
+
+// A sphere with partial-volume edges on 0.8 x 0.8 x 2 mm voxels (CT-like slices), thresholded at the midpoint.
+PhantomParams partial_volume_params(double edge_width_voxels) {
+  PhantomParams p;
+  p.size = {44, 44, 18};
+  p.spacing_mm = {0.8, 0.8, 2.0};
+  p.edge_width_voxels = edge_width_voxels;
+  return p;
+}
+
+std::string describe(const SphereErrors& e) {
+  return "surface max " + std::to_string(e.surface_max) + " mean " + std::to_string(e.surface_mean) + " mm, depth max " +
+         std::to_string(e.depth_max) + " mm, normal max " + std::to_string(e.normal_max_deg) + " mean " +
+         std::to_string(e.normal_mean_deg) + " deg, roughness " + std::to_string(e.roughness) + " mm, hits " +
+         std::to_string(e.hits) + ", mismatches " + std::to_string(e.label_mismatches);
+}
+
+}  // namespace
+
+TEST_CASE("Surface mode names round-trip and the isosurface is the default", "[raycast]") {
+  for (SurfaceMode m : {SurfaceMode::Isosurface, SurfaceMode::Subvoxel, SurfaceMode::Nearest})
+    CHECK(surface_mode_from_name(surface_mode_name(m)) == m);
+  CHECK(surface_mode_name(SurfaceMode::Isosurface) == "isosurface");
+  CHECK(!surface_mode_from_name("iso"));
+  CHECK(RaycastParams{}.surface == SurfaceMode::Isosurface);
+}
+
+TEST_CASE("On partial-volume data the isosurface beats the mask's terraces of 2 mm slices", "[raycast]") {
+  const Sphere sphere{{0.3, -0.2, 0.1}, 11};
+  for (double edge : {1.0, 2.0}) {
+    const PhantomParams params = partial_volume_params(edge);
+    const auto [volume, seg] = segmented(sphere, params);
+    for (ViewPreset view : {ViewPreset::Superior, ViewPreset::Anterior}) {
+      // 28 mm over 224 px: 8 px per 0.8 mm voxel.
+      const Camera cam = sphere_camera(sphere, view, 224, 28);
+      RaycastParams iso, sub;
+      sub.surface = SurfaceMode::Subvoxel;
+      const SphereErrors ei = compare_with_sphere(raycast(volume, seg, cam, iso), cam, sphere);
+      const SphereErrors es = compare_with_sphere(raycast(volume, seg, cam, sub), cam, sphere);
+      INFO("edge " << edge << " voxels, view " << view_name(view) << "\n  isosurface: " << describe(ei)
+                   << "\n  subvoxel:   " << describe(es));
+      CHECK(ei.hits > 14000);
+      CHECK(ei.label_mismatches == 0);
+      // Measured (isosurface against subvoxel), edge 1 superior: surface max 0.18 / 0.88, mean 0.072 / 0.23 mm,
+      // roughness 0.047 / 0.21 mm, normal mean 2.2 / 5.4 deg; edge 1 anterior 0.14 / 0.50, 0.046 / 0.12, 0.056 /
+      // 0.17, 2.1 / 3.0; edge 2 superior 0.028, 0.011, 0.016, 1.1; edge 2 anterior 0.066, 0.021, 0.022, 2.1.
+      CHECK(ei.surface_max < 0.4 * es.surface_max);
+      CHECK(ei.surface_mean < 0.5 * es.surface_mean);
+      CHECK(ei.roughness < 0.5 * es.roughness);
+      CHECK(ei.normal_mean_deg < 0.8 * es.normal_mean_deg);
+      CHECK(ei.surface_max < 0.25);  // under a third of the finest spacing, an eighth of the slices
+      CHECK(ei.normal_max_deg < 9);
+    }
+  }
+}
+
+TEST_CASE("A clip plane through a partial-volume sphere: the cut face, not an intensity edge, is still found", "[raycast]") {
+  const Sphere sphere{{0, 0, 0}, 11};
+  const PhantomParams params = partial_volume_params(1.5);
+  const Volume volume = make_phantom(sphere, params);
+  Segmentation seg = make_segmentation(volume);
+  const std::uint16_t id = add_segment(seg, "half", std::nullopt, 3);
+  threshold_into(seg, volume, params, id, [](const Eigen::Vector3d& p) { return p.x() <= 0; });
+  // The left view looks along -x, onto the cut face at x = 0 (voxel centres at +-0.4 mm; drawn ones at x <= -0.4).
+  const Camera cam = sphere_camera(sphere, ViewPreset::Left, 160, 28);
+  for (SurfaceMode mode : {SurfaceMode::Isosurface, SurfaceMode::Subvoxel}) {
+    RaycastParams p;
+    p.surface = mode;
+    const GBuffers g = raycast(volume, seg, cam, p);
+    int inside = 0, hits = 0;
+    double x_min = 1e9, x_max = -1e9, normal_max = 0, normal_sum = 0;
+    for (int y = 0; y < g.height(); ++y)
+      for (int x = 0; x < g.width(); ++x) {
+        const Ray r = camera_ray(cam, x + 0.5, y + 0.5);
+        const Eigen::Vector3d closest = r.origin_mm + r.direction * (sphere.centre_mm - r.origin_mm).dot(r.direction);
+        if ((closest - sphere.centre_mm).norm() > 0.8 * sphere.radius_mm) continue;
+        ++inside;
+        if (!g.is_hit(x, y)) continue;
+        ++hits;
+        CHECK(g.segment(x, y) == id);
+        x_min = std::min(x_min, static_cast<double>(g.world_mm(x, y).x()));
+        x_max = std::max(x_max, static_cast<double>(g.world_mm(x, y).x()));
+        const double a = angle_deg(g.normal(x, y).cast<double>(), Eigen::Vector3d::UnitX());
+        normal_max = std::max(normal_max, a);
+        normal_sum += a;
+      }
+    INFO(surface_mode_name(mode) << ": " << hits << " of " << inside << " hit, cut face at x " << x_min << ".." << x_max
+                                 << " mm, normal max " << normal_max << " mean " << normal_sum / std::max(1, hits) << " deg");
+    // Measured: isosurface x 0.27..0.41 mm, normal max 12.5 deg (at the rim); subvoxel -0.10..0.00, 16.2 deg.
+    CHECK(hits == inside);
+    // The mask's 0.5 crossing lies at x = 0; the isosurface's fallback 3 N = 0.5, 0.58 voxel (0.46 mm) further out.
+    CHECK(x_min > (mode == SurfaceMode::Isosurface ? 0.15 : -0.15));
+    CHECK(x_max < (mode == SurfaceMode::Isosurface ? 0.5 : 0.05));
+    CHECK(normal_max < 20);
+    CHECK(normal_sum / std::max(1, hits) < 4.5);  // measured 3.5 (subvoxel)
+  }
+}
+
+TEST_CASE("Touching partial-volume spheres of different labels keep their labels and depths", "[raycast]") {
+  const TouchingSpheres shape;  // ball a (r 12) on -x, ball b (r 9) on +x, touching at the origin
+  PhantomParams params;
+  params.size = {68, 36, 16};
+  params.spacing_mm = {0.8, 0.8, 2.0};
+  params.edge_width_voxels = 1.5;
+  const Volume volume = make_phantom(shape, params);
+  Segmentation seg = make_segmentation(volume);
+  const std::uint16_t a = add_segment(seg, "a", std::nullopt, 1), b = add_segment(seg, "b", std::nullopt, 2);
+  threshold_into(seg, volume, params, a, [](const Eigen::Vector3d& p) { return p.x() <= 0; });
+  threshold_into(seg, volume, params, b, [](const Eigen::Vector3d& p) { return p.x() > 0; });
+  const Camera cam = frame_box({-25, -13, -13}, {19, 13, 13}, view_rotation(ViewPreset::Anterior), Projection::Orthographic, 220, 130);
+  const GBuffers g = raycast(volume, seg, cam);
+  int checked = 0, wrong_label = 0;
+  double depth_max = 0;
+  for (int y = 0; y < g.height(); ++y)
+    for (int x = 0; x < g.width(); ++x) {
+      const Ray r = camera_ray(cam, x + 0.5, y + 0.5);
+      const double ta = ray_sphere(r, sphere_a(shape)), tb = ray_sphere(r, sphere_b(shape));
+      // Only rays that meet a ball well inside its silhouette, away from the seam (|x| > 1.5 mm).
+      const auto deep = [&](const Sphere& s) {
+        const Eigen::Vector3d c = r.origin_mm + r.direction * (s.centre_mm - r.origin_mm).dot(r.direction);
+        return (c - s.centre_mm).norm() < 0.85 * s.radius_mm;
+      };
+      const bool in_a = deep(sphere_a(shape)), in_b = deep(sphere_b(shape));
+      if (in_a == in_b) continue;
+      const double t = in_a ? ta : tb;
+      const Eigen::Vector3d p = r.origin_mm + t * r.direction;
+      if (std::abs(p.x()) < 1.5) continue;
+      ++checked;
+      if (!g.is_hit(x, y) || g.label(x, y) != (in_a ? 1 : 2) || g.segment(x, y) != (in_a ? a : b)) {
+        ++wrong_label;
+        continue;
+      }
+      depth_max = std::max(depth_max, std::abs(static_cast<double>(g.depth_mm(x, y)) - t));
+    }
+  INFO(checked << " pixels checked, " << wrong_label << " wrong, depth max " << depth_max << " mm");
+  CHECK(checked > 9000);
+  CHECK(wrong_label == 0);
+  CHECK(depth_max < 0.3);  // measured 0.18 mm
+}
+
+TEST_CASE("The isosurface does not depend on the thread count or on empty-space skipping", "[raycast]") {
+  const TouchingSpheres shape;
+  PhantomParams params;
+  params.size = {68, 40, 20};
+  params.spacing_mm = {0.8, 0.8, 2.0};
+  params.edge_width_voxels = 1.5;
+  params.noise_sigma = 20;
+  const auto [volume, seg] = segmented(shape, params);
+  Camera cam = frame_box({-25, -15, -15}, {25, 15, 15}, view_rotation(ViewPreset::Superior), Projection::Orthographic, 160, 120);
+  RaycastParams fast, brute, one, three;
+  brute.skip_empty_space = false;
+  one.threads = 1;
+  three.threads = 3;
+  const GBuffers a = raycast(volume, seg, cam, fast), b = raycast(volume, seg, cam, brute);
+  const GBuffers c = raycast(volume, seg, cam, one), d = raycast(volume, seg, cam, three);
+  CHECK(a.label == b.label);
+  double worst = 0;
+  int hits = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x)
+      if (a.is_hit(x, y)) ++hits, worst = std::max(worst, static_cast<double>(std::abs(a.depth_mm(x, y) - b.depth_mm(x, y))));
+  RaycastParams sub;
+  sub.surface = SurfaceMode::Subvoxel;
+  const GBuffers m = raycast(volume, seg, cam, sub);
+  int mask_hits = 0;
+  for (std::uint8_t l : m.label.pixels()) mask_hits += l != 0;
+  INFO(hits << " hits, the mask's " << mask_hits);
+  CHECK(hits > 5000);
+  CHECK(std::abs(hits - mask_hits) < 0.02 * mask_hits);
+  CHECK(worst < 1e-3);
+  for (const GBuffers* o : {&c, &d}) {
+    CHECK(a.depth_mm == o->depth_mm);  // bit for bit
+    CHECK(a.normal == o->normal);
+    CHECK(a.coverage == o->coverage);
+    CHECK(a.label == o->label);
+  }
 }
