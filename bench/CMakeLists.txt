@@ -26,3 +26,8 @@ target_link_libraries(siv_drawing_bench PRIVATE siv_core siv_render siv_warnings
 # Gradient estimation, the light map and its Gaussian blur (src/gbuffer/gradient, src/light/light_map).
 add_executable(siv_light_bench light_bench.cpp)
 target_link_libraries(siv_light_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
+
+# The G-buffer ray caster on the sample CT's skull: isosurface and mask modes, empty-space skipping against brute force.
+add_executable(siv_gbuffer_bench gbuffer_bench.cpp)
+target_link_libraries(siv_gbuffer_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
+target_compile_definitions(siv_gbuffer_bench PRIVATE SIV_SAMPLE_CT="${SIV_SHARE_DIR}/sample/cranium.nrrd")
