@@ -100,7 +100,7 @@ GBufferStyle read_gbuffer(const Reader& r, const json& v) {
   if (const json* s = Reader::optional(v, "size_px"))
     g.size_px = static_cast<int>(r.integer(*s, "gbuffer.size_px", 16, 16384));
   if (const json* s = Reader::optional(v, "surface"))
-    g.surface = r.name<SurfaceMode>(*s, "gbuffer.surface", surface_mode_from_name, {"subvoxel", "nearest"});
+    g.surface = r.name<SurfaceMode>(*s, "gbuffer.surface", surface_mode_from_name, {"isosurface", "subvoxel", "nearest"});
   r.read_number(v, "gbuffer", "mask_sigma_voxels", g.mask_sigma_voxels);
   r.read_number(v, "gbuffer", "normal_sigma_voxels", g.normal_sigma_voxels);
   r.read_number(v, "gbuffer", "step_voxels", g.step_voxels);

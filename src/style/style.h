@@ -30,7 +30,7 @@ struct PageStyle {
 
 struct GBufferStyle {
   int size_px = 1024;  // the G-buffer's longer side, px, 16..16384; the other side follows the drawing area's aspect
-  SurfaceMode surface = SurfaceMode::Subvoxel;
+  SurfaceMode surface = SurfaceMode::Isosurface;
   double mask_sigma_voxels = 0.6;  // RaycastParams::mask_sigma_voxels
   double normal_sigma_voxels = 1.2;  // RaycastParams::normal_sigma_voxels
   double step_voxels = 0.5;        // RaycastParams::step_voxels

@@ -567,9 +567,12 @@ TEST_CASE("The default preset parses and has the documented look", "[style]") {
   CHECK(s.page.margin_mm == 5);
   CHECK(s.page.raster_dpi == 300);
   CHECK(s.gbuffer.size_px == 1024);
-  CHECK(s.gbuffer.surface == SurfaceMode::Subvoxel);
-  CHECK(s.light.theta_deg == 90);
-  CHECK(s.light.phi_deg == 0);
+  CHECK(s.gbuffer.surface == SurfaceMode::Isosurface);
+  CHECK(s.gbuffer.normals == NormalSource::Volume);
+  // Light from the upper left, in front: the illustrator's convention (the thesis's raking default (90, 0)
+  // leaves half of a skull in flat shadow).
+  CHECK(s.light.theta_deg == 60);
+  CHECK(s.light.phi_deg == 35);
   CHECK(s.shading.shade_maximum == Approx(0.85).margin(0.05));
   // Greyscale shading on every label.
   CHECK(s.drawn_labels(255).size() == 255);
