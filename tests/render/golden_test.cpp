@@ -50,7 +50,8 @@ void check_picture(const siv::test::GreyImage& actual, const std::string& file) 
   CHECK(diff.blurred_max < 8);
 }
 
-void check_golden(const siv::Drawing& d, const std::string& name) {
+// `tolerance`: of the numeric dump comparison (coordinates, widths, shades in their own units).
+void check_golden(const siv::Drawing& d, const std::string& name, double tolerance = 1e-9) {
   const auto dir = siv::test::render_scratch("golden_" + name);
   // The dump, compared numerically (the text may differ in the last digits between compilers).
   const std::string dump = siv::dump_drawing(d);
@@ -60,7 +61,7 @@ void check_golden(const siv::Drawing& d, const std::string& name) {
   } else {
     REQUIRE(std::filesystem::exists(dump_file));
     const auto golden = siv::parse_drawing_dump(siv::read_text_file(dump_file), dump_file);
-    const auto diff = siv::first_difference(d, golden, 1e-9);
+    const auto diff = siv::first_difference(d, golden, tolerance);
     if (diff) {
       const auto out = failures_dir() / (name + ".dump");
       siv::write_file_atomic(out, std::as_bytes(std::span(dump.data(), dump.size())));
@@ -91,6 +92,11 @@ TEST_CASE("Golden: skull phantom, white on black", "[render][golden]") {
 }
 
 TEST_CASE("Golden: sheet of hard strokes", "[render][golden]") { check_golden(siv::test::stroke_sheet(), "sheet"); }
+
+TEST_CASE("Golden: the illustration pipeline shades a torus and a ball", "[render][golden]") {
+  // Ray casting, light and shading run in floating point; 1e-5 leaves room for another compiler's rounding.
+  check_golden(siv::test::shaded_phantom_illustration(), "pipeline_torus", 1e-5);
+}
 
 TEST_CASE("Golden comparison notices a changed picture", "[render][golden]") {
   // Guards the metric itself: a stroke moved by 1 mm must fail the thresholds used above.

@@ -1,8 +1,12 @@
 // Synthetic phantom Drawings for the backend tests.
 #include "support/phantom_drawings.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+
+#include "illustrate/illustrate.h"
+#include "phantom/phantoms.h"
 
 namespace siv::test {
 namespace {
@@ -186,6 +190,43 @@ Drawing shade_ramp(double s0, double s1, double w0_pt, double w1_pt, bool bezier
   l.strokes.push_back(s);
   d.layers.push_back(l);
   return d;
+}
+
+Drawing shaded_phantom_illustration() {
+  const Torus torus{{0, 0, 0}, {0.3, -0.5, 1}, 14, 5};
+  const Sphere ball{{0, 0, 0}, 6};
+  PhantomParams params;
+  params.size = {56, 56, 30};
+  params.spacing_mm = {0.8, 0.8, 1.5};
+  params.edge_width_voxels = 1.5;
+  Volume volume = make_phantom(torus, params);
+  const Volume ball_volume = make_phantom(ball, params);
+  Segmentation seg = make_segmentation(volume);
+  const std::uint16_t ring = add_segment(seg, "ring", std::nullopt, 1), core = add_segment(seg, "core", std::nullopt, 2);
+  const Size3 n = volume.size();
+  auto& torus_voxels = std::get<Array3<std::int16_t>>(volume.voxels);
+  const auto& ball_voxels = std::get<Array3<std::int16_t>>(ball_volume.voxels);
+  for (std::int64_t z = 0; z < n.z; ++z)
+    for (std::int64_t y = 0; y < n.y; ++y)
+      for (std::int64_t x = 0; x < n.x; ++x) {
+        const std::int16_t t = torus_voxels(x, y, z), b = ball_voxels(x, y, z);
+        if (b > 0) seg.labels(x, y, z) = core;
+        else if (t > 0) seg.labels(x, y, z) = ring;
+        torus_voxels(x, y, z) = std::max(t, b);  // one volume holding both shapes
+      }
+  Style style;
+  style.page = {60, 45, 3, 150};
+  style.gbuffer.size_px = 160;
+  style.default_label = LabelStyle{};
+  style.default_label->shading = ShadingLabelParams{0.05};
+  style.labels[2].shading = ShadingLabelParams{0.3};
+  style.shading.shade_maximum = 0.85;
+  const Eigen::Quaterniond oblique = view_rotation(ViewPreset::Superior) *
+                                     Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 1, 0).normalized()));
+  const auto box = drawn_world_box(seg, {});
+  const PixelExtent size = gbuffer_size(style);
+  const Camera camera = frame_box(box->lo_mm, box->hi_mm, oblique, Projection::Orthographic, size.width_px, size.height_px);
+  return illustrate(volume, seg, camera, style).drawing;
 }
 
 }  // namespace siv::test

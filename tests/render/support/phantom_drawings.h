@@ -1,5 +1,5 @@
 // Fixed synthetic Drawings for the backend tests and golden files: phantom-like geometry drawn directly
-// (no pipeline), with varying-width and varying-shade strokes, dots and a clipped shading raster. No text.
+// (no pipeline, except shaded_phantom_illustration), with varying-width and varying-shade strokes, dots and a clipped shading raster. No text.
 #pragma once
 
 #include "drawing/drawing.h"
@@ -19,5 +19,10 @@ Drawing stroke_sheet();
 // the seam test. Page 50.8 x 12.7 mm; image px = page mm (page_from_image identity); the stroke runs along
 // y = 6.35 mm from x = 5 to 45.8 mm. `bezier`: as a single cubic with collinear controls.
 Drawing shade_ramp(double s0, double s1, double w0_pt, double w1_pt, bool bezier);
+
+// The illustration pipeline itself (illustrate.h) on a phantom: a torus (label 1) and a ball through its hole
+// (label 2) with partial-volume edges on anisotropic voxels, seen from an oblique view, greyscale shading on
+// both labels, 160 x 120 px G-buffer on a 60 x 45 mm page.
+Drawing shaded_phantom_illustration();
 
 }  // namespace siv::test
