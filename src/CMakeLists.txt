@@ -39,6 +39,10 @@ add_library(siv_core STATIC
   npr/shading.cpp
   style/style.cpp
   illustrate/illustrate.cpp
+  lines/edge_chain.cpp
+  lines/canny.cpp
+  lines/hausdorff.cpp
+  lines/bezier_fit.cpp
 )
 target_include_directories(siv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(siv_core

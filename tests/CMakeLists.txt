@@ -29,6 +29,9 @@ add_executable(siv_tests
   npr/shading_test.cpp
   style/style_test.cpp
   illustrate/illustrate_test.cpp
+  lines/canny_test.cpp
+  lines/hausdorff_test.cpp
+  lines/bezier_fit_test.cpp
   support/test_paths.cpp
   support/test_volumes.cpp
 )

@@ -1,0 +1,1 @@
+#include "lines/bezier_fit.h"

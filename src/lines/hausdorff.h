@@ -1,0 +1,42 @@
+// Hausdorff distance between point sets and the removal of duplicate edges (thesis 6.5.2): the same
+// perceptual edge found in the depth and the normal buffer differs by a pixel or two and would be drawn
+// twice. The thesis compared whole chains by brute force, O(pq) per pair; here a uniform grid answers
+// nearest-point queries, and only the part of the weaker chain that lies near the stronger one is dropped.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "lines/edge_chain.h"
+
+namespace siv {
+
+// The symmetric Hausdorff distance max(h(a, b), h(b, a)), h(a, b) = max over a of the distance to the
+// nearest point of b (points, not segments). Infinity if exactly one set is empty, 0 if both are.
+double hausdorff_distance(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b);
+
+// The same by brute force (the reference for tests and benchmarks).
+double hausdorff_distance_brute(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b);
+
+// A grid over the points of many chains that answers "distance to the nearest point" quickly.
+class PointGrid {
+ public:
+  PointGrid(const std::vector<EdgeChain>& chains, double cell_px);
+  // Distance from p to the nearest point of any chain, or +infinity beyond `max_px` (the search radius).
+  double nearest_distance(const Eigen::Vector2d& p, double max_px) const;
+
+ private:
+  double cell_;
+  Eigen::Vector2d origin_;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::vector<Eigen::Vector2d>> cells_;
+};
+
+// The weaker chains with every run of points lying within `threshold_px` of a dominant chain removed;
+// what remains is split into pieces (pieces shorter than `min_length_px` are dropped). A weaker chain
+// entirely within the threshold of the dominant ones (H < threshold) disappears. Dominant chains pass
+// unchanged; the result holds only the weaker chains' pieces.
+std::vector<EdgeChain> remove_near_duplicates(const std::vector<EdgeChain>& dominant, const std::vector<EdgeChain>& weaker,
+                                              double threshold_px, double min_length_px = 3);
+
+}  // namespace siv

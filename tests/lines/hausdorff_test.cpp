@@ -1,0 +1,1 @@
+#include "lines/hausdorff.h"
