@@ -25,15 +25,6 @@ void check_canny_params(const CannyParams& params, const std::filesystem::path& 
 
 namespace {
 
-// A float plane of the image's size, row-major like Image<T>.
-struct Plane {
-  int width = 0, height = 0;
-  std::vector<float> v;
-  Plane(int w, int h) : width(w), height(h), v(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0.0f) {}
-  float* row(int y) { return v.data() + static_cast<std::ptrdiff_t>(y) * width; }
-  const float* row(int y) const { return v.data() + static_cast<std::ptrdiff_t>(y) * width; }
-};
-
 // Normalised Gaussian taps w[0..2r], radius r = ceil(3 sigma); sigma 0 gives the single tap 1.
 std::vector<float> gaussian_taps(double sigma_px) {
   if (sigma_px <= 0) return {1.0f};
@@ -46,136 +37,176 @@ std::vector<float> gaussian_taps(double sigma_px) {
   return taps;
 }
 
-// Separable Gaussian smoothing in place, edges clamped (the border pixel repeats).
-void smooth(Plane& p, const std::vector<float>& taps) {
-  if (taps.size() == 1 || p.v.empty()) return;
-  const int r = static_cast<int>(taps.size() / 2), w = p.width, h = p.height;
-  // Along x: each row padded with r clamped values each side, then taps outer, pixels inner (vectorises).
-  std::vector<float> pad(static_cast<std::size_t>(w + 2 * r)), out(static_cast<std::size_t>(w));
-  for (int y = 0; y < h; ++y) {
-    float* row = p.row(y);
-    for (int i = 0; i < w + 2 * r; ++i) pad[static_cast<std::size_t>(i)] = row[std::clamp(i - r, 0, w - 1)];
-    std::fill(out.begin(), out.end(), 0.0f);
-    for (int k = 0; k <= 2 * r; ++k) {
-      const float t = taps[static_cast<std::size_t>(k)];
-      const float* src = pad.data() + k;
-      for (int x = 0; x < w; ++x) out[static_cast<std::size_t>(x)] += t * src[x];
-    }
-    std::copy(out.begin(), out.end(), row);
-  }
-  // Along y: each output row a weighted sum of clamped input rows.
-  Plane in = p;
-  for (int y = 0; y < h; ++y) {
-    float* dst = p.row(y);
-    std::fill(dst, dst + w, 0.0f);
-    for (int k = 0; k <= 2 * r; ++k) {
-      const float t = taps[static_cast<std::size_t>(k)];
-      const float* src = in.row(std::clamp(y + k - r, 0, h - 1));
-      for (int x = 0; x < w; ++x) dst[x] += t * src[x];
-    }
-  }
-}
-
-// Central differences of a plane (clamped at the edges), image units per px, into gx and gy.
-void central_differences(const Plane& p, Plane& gx, Plane& gy) {
-  const int w = p.width, h = p.height;
-  for (int y = 0; y < h; ++y) {
-    const float* up = p.row(std::max(y - 1, 0));
-    const float* mid = p.row(y);
-    const float* down = p.row(std::min(y + 1, h - 1));
-    float* ox = gx.row(y);
-    float* oy = gy.row(y);
-    for (int x = 0; x < w; ++x) oy[x] = 0.5f * (down[x] - up[x]);
-    if (w == 1) {
-      ox[0] = 0;
-      continue;
-    }
-    ox[0] = 0.5f * (mid[1] - mid[0]);
-    for (int x = 1; x < w - 1; ++x) ox[x] = 0.5f * (mid[x + 1] - mid[x - 1]);
-    ox[w - 1] = 0.5f * (mid[w - 1] - mid[w - 2]);
-  }
-}
-
-// The detector's gradient field: magnitude, and a direction vector of that length (gx, gy). For three
-// channels the direction is the principal eigenvector of the structure tensor, so its sign is arbitrary.
-struct Gradient {
-  Plane mag, gx, gy;
-  bool is_signed = true;  // scalar images: the direction's sign is meaningful (edge polarity)
-  Gradient(int w, int h) : mag(w, h), gx(w, h), gy(w, h) {}
+// A few image rows kept in a ring, each tagged with the row it holds (rows are asked for in rising order).
+struct RowRing {
+  int width = 0;
+  std::vector<float> v;
+  std::vector<int> tag;
+  RowRing(int w, int slots) : width(w), v(static_cast<std::size_t>(w) * static_cast<std::size_t>(slots)), tag(static_cast<std::size_t>(slots), -1) {}
+  float* slot(int y) { return v.data() + static_cast<std::ptrdiff_t>(y % static_cast<int>(tag.size())) * width; }
+  bool holds(int y) const { return tag[static_cast<std::size_t>(y % static_cast<int>(tag.size()))] == y; }
+  void mark(int y) { tag[static_cast<std::size_t>(y % static_cast<int>(tag.size()))] = y; }
 };
 
-Gradient scalar_gradient(const Image<float>& image, double sigma_px) {
-  const int w = image.width(), h = image.height();
-  Gradient g(w, h);
-  Plane p(w, h);
-  const auto px = image.pixels();
-  for (std::size_t i = 0; i < px.size(); ++i) {
-    if (!std::isfinite(px[i]))
-      throw Error("canny: pixel (" + std::to_string(i % static_cast<std::size_t>(w)) + ", " +
-                  std::to_string(i / static_cast<std::size_t>(w)) + ") is not finite");
-    p.v[i] = px[i];
-  }
-  smooth(p, gaussian_taps(sigma_px));
-  central_differences(p, g.gx, g.gy);
-  for (std::size_t i = 0; i < p.v.size(); ++i) g.mag.v[i] = std::sqrt(g.gx.v[i] * g.gx.v[i] + g.gy.v[i] * g.gy.v[i]);
-  return g;
-}
+// One channel of the image, Gaussian-smoothed row by row (separable, edges clamped: the border pixel
+// repeats), streamed so that only 2r + 3 rows are held: no image-sized buffers (fresh memory costs more
+// than the arithmetic here: 16 MB of new pages took 17 ms on the 2-core test machine).
+class SmoothedChannel {
+ public:
+  SmoothedChannel(const float* base, int stride, int w, int h, const std::vector<float>& taps)
+      : base_(base), stride_(stride), w_(w), h_(h), r_(static_cast<int>(taps.size() / 2)), taps_(taps),
+        across_(w, 2 * r_ + 3), smoothed_(w, 4), pad_(static_cast<std::size_t>(w + 2 * r_)) {}
 
-Gradient tensor_gradient(const Image<Eigen::Vector3f>& image, double sigma_px) {
-  const int w = image.width(), h = image.height();
-  Gradient g(w, h);
-  g.is_signed = false;
-  const std::vector<float> taps = gaussian_taps(sigma_px);
-  // Structure tensor summed over channels (Di Zenzo 1986): jxx, jxy, jyy held in mag, gx, gy until the end.
-  Plane& jxx = g.mag;
-  Plane& jxy = g.gx;
-  Plane& jyy = g.gy;
-  Plane p(w, h), cx(w, h), cy(w, h);
-  const auto px = image.pixels();
-  for (int c = 0; c < 3; ++c) {
-    for (std::size_t i = 0; i < px.size(); ++i) {
-      const float value = px[i][c];
+  // The smoothed row clamp(y).
+  const float* row(int y) {
+    y = std::clamp(y, 0, h_ - 1);
+    float* out = smoothed_.slot(y);
+    if (smoothed_.holds(y)) return out;
+    std::fill(out, out + w_, 0.0f);
+    for (int k = 0; k <= 2 * r_; ++k) {
+      const float t = taps_[static_cast<std::size_t>(k)];
+      const float* src = along_x(std::clamp(y + k - r_, 0, h_ - 1));
+      for (int x = 0; x < w_; ++x) out[x] += t * src[x];
+    }
+    smoothed_.mark(y);
+    return out;
+  }
+
+ private:
+  // Source row y smoothed along x: the row padded with r clamped values each side, taps outer, pixels inner.
+  const float* along_x(int y) {
+    float* out = across_.slot(y);
+    if (across_.holds(y)) return out;
+    const float* src = base_ + static_cast<std::ptrdiff_t>(y) * w_ * stride_;
+    for (int i = 0; i < w_ + 2 * r_; ++i) {
+      const float value = src[static_cast<std::ptrdiff_t>(std::clamp(i - r_, 0, w_ - 1)) * stride_];
       if (!std::isfinite(value))
-        throw Error("canny: pixel (" + std::to_string(i % static_cast<std::size_t>(w)) + ", " +
-                    std::to_string(i / static_cast<std::size_t>(w)) + ") is not finite");
-      p.v[i] = value;
+        throw Error("canny: pixel (" + std::to_string(std::clamp(i - r_, 0, w_ - 1)) + ", " + std::to_string(y) +
+                    ") is not finite");
+      pad_[static_cast<std::size_t>(i)] = value;
     }
-    smooth(p, taps);
-    central_differences(p, cx, cy);
-    for (std::size_t i = 0; i < p.v.size(); ++i) {
-      jxx.v[i] += cx.v[i] * cx.v[i];
-      jxy.v[i] += cx.v[i] * cy.v[i];
-      jyy.v[i] += cy.v[i] * cy.v[i];
+    std::fill(out, out + w_, 0.0f);
+    for (int k = 0; k <= 2 * r_; ++k) {
+      const float t = taps_[static_cast<std::size_t>(k)];
+      const float* p = pad_.data() + k;
+      for (int x = 0; x < w_; ++x) out[x] += t * p[x];
     }
+    across_.mark(y);
+    return out;
   }
-  // Largest eigenvalue and its eigenvector: sqrt(lambda) is the magnitude, the eigenvector the direction.
-  for (std::size_t i = 0; i < p.v.size(); ++i) {
-    const float a = jxx.v[i], b = jxy.v[i], d = jyy.v[i];
-    const float half_diff = 0.5f * (a - d);
-    const float lambda = 0.5f * (a + d) + std::sqrt(half_diff * half_diff + b * b);
-    const float m = std::sqrt(std::max(lambda, 0.0f));
-    // (b, lambda - a) and (lambda - d, b) are both eigenvectors; the longer one is the better conditioned.
-    float ex = b, ey = lambda - a;
-    if (std::abs(lambda - d) + std::abs(b) > std::abs(ex) + std::abs(ey)) {
-      ex = lambda - d;
-      ey = b;
-    }
-    const float n = std::sqrt(ex * ex + ey * ey);
-    g.mag.v[i] = m;
-    if (n > 0) {
-      g.gx.v[i] = m * ex / n;
-      g.gy.v[i] = m * ey / n;
-    } else {
-      g.gx.v[i] = m;
-      g.gy.v[i] = 0;
-    }
-  }
-  return g;
-}
 
-Image<float> to_image(const Plane& p) {
-  Image<float> out(p.width, p.height);
-  std::copy(p.v.begin(), p.v.end(), out.pixels().begin());
+  const float* base_;
+  int stride_, w_, h_, r_;
+  std::vector<float> taps_;
+  RowRing across_, smoothed_;
+  std::vector<float> pad_;
+};
+
+// The detector's gradient, row by row: squared magnitude m2 and a direction (gx, gy) per pixel. One channel:
+// central differences of the smoothed image, image units per px, m2 = gx^2 + gy^2. Three channels: the
+// structure tensor summed over channels (Di Zenzo 1986), m2 its largest eigenvalue and (gx, gy) that
+// eigenvector (unnormalised; its sign is arbitrary).
+class GradientRows {
+ public:
+  GradientRows(const float* base, int channels, int w, int h, double sigma_px)
+      : w_(w), h_(h), is_signed_(channels == 1), taps_(gaussian_taps(sigma_px)), m2_(w, 4), gx_(w, 4), gy_(w, 4),
+        cx_(static_cast<std::size_t>(w)), cy_(static_cast<std::size_t>(w)), jxx_(cx_), jxy_(cx_), jyy_(cx_) {
+    for (int c = 0; c < channels; ++c) channels_.emplace_back(base + c, channels, w, h, taps_);
+  }
+  int width() const { return w_; }
+  int height() const { return h_; }
+  bool is_signed() const { return is_signed_; }
+
+  // Row clamp(y) of m2, gx, gy.
+  struct Row {
+    const float *m2, *gx, *gy;
+  };
+  Row row(int y) {
+    y = std::clamp(y, 0, h_ - 1);
+    if (!m2_.holds(y)) compute(y);
+    return {m2_.slot(y), gx_.slot(y), gy_.slot(y)};
+  }
+
+ private:
+  void differences(SmoothedChannel& ch, int y) {
+    const float* up = ch.row(y - 1);
+    const float* down = ch.row(y + 1);
+    const float* mid = ch.row(y);
+    for (int x = 0; x < w_; ++x) cy_[static_cast<std::size_t>(x)] = 0.5f * (down[x] - up[x]);
+    if (w_ == 1) {
+      cx_[0] = 0;
+      return;
+    }
+    cx_[0] = 0.5f * (mid[1] - mid[0]);
+    for (int x = 1; x < w_ - 1; ++x) cx_[static_cast<std::size_t>(x)] = 0.5f * (mid[x + 1] - mid[x - 1]);
+    cx_[static_cast<std::size_t>(w_ - 1)] = 0.5f * (mid[w_ - 1] - mid[w_ - 2]);
+  }
+
+  void compute(int y) {
+    float* m2 = m2_.slot(y);
+    float* gx = gx_.slot(y);
+    float* gy = gy_.slot(y);
+    if (is_signed_) {
+      differences(channels_[0], y);
+      for (int x = 0; x < w_; ++x) {
+        const float a = cx_[static_cast<std::size_t>(x)], b = cy_[static_cast<std::size_t>(x)];
+        gx[x] = a;
+        gy[x] = b;
+        m2[x] = a * a + b * b;
+      }
+    } else {
+      std::fill(jxx_.begin(), jxx_.end(), 0.0f);
+      std::fill(jxy_.begin(), jxy_.end(), 0.0f);
+      std::fill(jyy_.begin(), jyy_.end(), 0.0f);
+      for (SmoothedChannel& ch : channels_) {
+        differences(ch, y);
+        for (std::size_t x = 0; x < jxx_.size(); ++x) {
+          jxx_[x] += cx_[x] * cx_[x];
+          jxy_[x] += cx_[x] * cy_[x];
+          jyy_[x] += cy_[x] * cy_[x];
+        }
+      }
+      // Largest eigenvalue (a + d) / 2 + sqrt(((a - d) / 2)^2 + b^2); the root through Eigen's packet sqrt.
+      for (std::size_t x = 0; x < jxx_.size(); ++x) {
+        const float half_diff = 0.5f * (jxx_[x] - jyy_[x]);
+        cx_[x] = half_diff * half_diff + jxy_[x] * jxy_[x];
+      }
+      Eigen::Map<Eigen::ArrayXf> root(cx_.data(), w_);
+      root = root.sqrt();
+      for (int x = 0; x < w_; ++x) {
+        const auto i = static_cast<std::size_t>(x);
+        const float a = jxx_[i], b = jxy_[i], d = jyy_[i];
+        const float lambda = std::max(0.5f * (a + d) + cx_[i], 0.0f);
+        // (b, lambda - a) and (lambda - d, b) are both eigenvectors; the longer one is the better conditioned.
+        float ex = b, ey = lambda - a;
+        if (std::abs(lambda - d) + std::abs(b) > std::abs(ex) + std::abs(ey)) {
+          ex = lambda - d;
+          ey = b;
+        }
+        if (ex == 0 && ey == 0) ex = 1;
+        m2[x] = lambda;
+        gx[x] = ex;
+        gy[x] = ey;
+      }
+    }
+    m2_.mark(y);
+  }
+
+  int w_, h_;
+  bool is_signed_;
+  std::vector<float> taps_;
+  std::vector<SmoothedChannel> channels_;
+  RowRing m2_, gx_, gy_;
+  std::vector<float> cx_, cy_, jxx_, jxy_, jyy_;
+};
+
+Image<float> magnitude_image(GradientRows& g) {
+  Image<float> out(g.width(), g.height());
+  for (int y = 0; y < g.height(); ++y) {
+    const float* m2 = g.row(y).m2;
+    auto dst = out.row(y);
+    for (int x = 0; x < g.width(); ++x) dst[static_cast<std::size_t>(x)] = std::sqrt(m2[x]);
+  }
   return out;
 }
 
@@ -184,7 +215,20 @@ struct EdgePoint {
   Eigen::Vector2d p;  // sub-pixel position, image px
   float mag;          // gradient magnitude at the pixel
   float dx, dy;       // unit gradient direction
-  int pixel;          // y * width + x
+  int x, y;           // the pixel
+};
+
+// The edge points in scan order, found by pixel through per-row ranges.
+struct EdgePoints {
+  std::vector<EdgePoint> pts;
+  std::vector<int> row_start;  // points of row y: [row_start[y], row_start[y + 1])
+  // The point at pixel (x, y), or -1.
+  int find(int x, int y) const {
+    const auto b = pts.begin() + row_start[static_cast<std::size_t>(y)];
+    const auto e = pts.begin() + row_start[static_cast<std::size_t>(y) + 1];
+    const auto it = std::lower_bound(b, e, x, [](const EdgePoint& p, int v) { return p.x < v; });
+    return it != e && it->x == x ? static_cast<int>(it - pts.begin()) : -1;
+  }
 };
 
 // Non-maximum suppression and Devernay's sub-pixel fit along the gradient's dominant axis (Devernay 1995, as
@@ -194,35 +238,40 @@ struct EdgePoint {
 // direction, because the three values are then exact samples: on a straight step at 0.35, 1.1 and 2.4 rad
 // the points lie within 0.025 px of the line, where NMS on interpolated neighbours along the gradient
 // (fit along the axis) gave 0.23 px and a fit along the gradient on interpolated values 0.12 px
-// (tests/lines/canny_test.cpp). Fills index (pixel -> point or -1).
-std::vector<EdgePoint> edge_points(const Gradient& g, float low, std::vector<int>& index) {
-  const int w = g.mag.width, h = g.mag.height;
-  std::vector<EdgePoint> points;
-  index.assign(g.mag.v.size(), -1);
+// (tests/lines/canny_test.cpp). Squared magnitudes are compared (same order), roots taken at points only.
+EdgePoints edge_points(GradientRows& g, float low) {
+  const int w = g.width(), h = g.height();
+  const float low2 = low * low;
+  EdgePoints out;
+  out.row_start.reserve(static_cast<std::size_t>(h) + 1);
   for (int y = 0; y < h; ++y) {
-    const float* mrow = g.mag.row(y);
-    const float* up = g.mag.row(std::max(y - 1, 0));
-    const float* down = g.mag.row(std::min(y + 1, h - 1));
+    out.row_start.push_back(static_cast<int>(out.pts.size()));
+    const float* up = g.row(y - 1).m2;
+    const GradientRows::Row mid = g.row(y);
+    const float* down = g.row(y + 1).m2;
+    const float* m2 = mid.m2;
     for (int x = 0; x < w; ++x) {
-      const float m = mrow[x];
-      if (!(m >= low) || m <= 0) continue;
-      const float gx = g.gx.row(y)[x], gy = g.gy.row(y)[x];
+      const float m = m2[x];
+      if (!(m >= low2) || m <= 0) continue;
+      const float gx = mid.gx[x], gy = mid.gy[x];
       const bool is_along_x = std::abs(gx) >= std::abs(gy);
       // Neighbours before (a) and after (c) along the axis; a strict maximum on one side so that a
       // plateau of two equal pixels gives one point.
-      const float a = is_along_x ? mrow[std::max(x - 1, 0)] : up[x];
-      const float c = is_along_x ? mrow[std::min(x + 1, w - 1)] : down[x];
-      if (!(m > c && m >= a)) continue;
-      const double curvature = static_cast<double>(a) - 2.0 * m + c;
+      const float a2 = is_along_x ? m2[std::max(x - 1, 0)] : up[x];
+      const float c2 = is_along_x ? m2[std::min(x + 1, w - 1)] : down[x];
+      if (!(m > c2 && m >= a2)) continue;
+      const double a = std::sqrt(static_cast<double>(a2)), b = std::sqrt(static_cast<double>(m)),
+                   c = std::sqrt(static_cast<double>(c2));
+      const double curvature = a - 2.0 * b + c;
       const double offset = curvature < 0 ? std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5) : 0.0;
       Eigen::Vector2d p(x + 0.5, y + 0.5);
       (is_along_x ? p.x() : p.y()) += offset;
-      index[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] =
-          static_cast<int>(points.size());
-      points.push_back({p, m, gx / m, gy / m, y * w + x});
+      const double n = std::sqrt(static_cast<double>(gx) * gx + static_cast<double>(gy) * gy);
+      out.pts.push_back({p, static_cast<float>(b), static_cast<float>(gx / n), static_cast<float>(gy / n), x, y});
     }
   }
-  return points;
+  out.row_start.push_back(static_cast<int>(out.pts.size()));
+  return out;
 }
 
 // A chain under construction: point indices into the edge points, in order.
@@ -237,22 +286,22 @@ constexpr std::array<std::array<int, 2>, 8> kNeighbours = {
 // Hysteresis with linking: from each unvisited point >= high (scan order), follow points >= low forwards
 // and then backwards along the edge (perpendicular to the gradient), taking at each step the nearest
 // 8-neighbour ahead. A walk that comes back to its seed closes the chain.
-std::vector<RawChain> link_chains(const std::vector<EdgePoint>& pts, const std::vector<int>& index, int w, int h,
-                                  bool is_signed, float high) {
+std::vector<RawChain> link_chains(const EdgePoints& edges, int w, int h, bool is_signed, float high) {
+  const std::vector<EdgePoint>& pts = edges.pts;
   std::vector<char> visited(pts.size(), 0);
   std::vector<RawChain> chains;
   // The next point from `from` heading along tangent (tx, ty); -1 if none. `seed` may be re-entered
   // (closing the loop) once the chain has three points.
   auto next = [&](int from, double tx, double ty, int seed, bool may_close) {
     const EdgePoint& e = pts[static_cast<std::size_t>(from)];
-    const int x = e.pixel % w, y = e.pixel / w;
+    const int x = e.x, y = e.y;
     int best = -1;
     double best_d2 = std::numeric_limits<double>::infinity();
     for (const auto& o : kNeighbours) {
       const int nx = x + o[0], ny = y + o[1];
       if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
       if (o[0] * tx + o[1] * ty <= 0) continue;  // not ahead
-      const int id = index[static_cast<std::size_t>(ny) * static_cast<std::size_t>(w) + static_cast<std::size_t>(nx)];
+      const int id = edges.find(nx, ny);
       if (id < 0) continue;
       if (visited[static_cast<std::size_t>(id)] && !(may_close && id == seed)) continue;
       const EdgePoint& n = pts[static_cast<std::size_t>(id)];
@@ -303,9 +352,9 @@ std::vector<RawChain> link_chains(const std::vector<EdgePoint>& pts, const std::
     chain.ids.insert(chain.ids.end(), forward.begin(), forward.end());
     // Ends that are 8-neighbours close the loop too (the walk took another way round the seed).
     if (!chain.closed && chain.ids.size() >= 4) {
-      const int a = pts[static_cast<std::size_t>(chain.ids.front())].pixel;
-      const int b = pts[static_cast<std::size_t>(chain.ids.back())].pixel;
-      chain.closed = std::abs(a % w - b % w) <= 1 && std::abs(a / w - b / w) <= 1;
+      const EdgePoint& a = pts[static_cast<std::size_t>(chain.ids.front())];
+      const EdgePoint& b = pts[static_cast<std::size_t>(chain.ids.back())];
+      chain.closed = std::abs(a.x - b.x) <= 1 && std::abs(a.y - b.y) <= 1;
     }
     chains.push_back(std::move(chain));
   }
@@ -314,18 +363,18 @@ std::vector<RawChain> link_chains(const std::vector<EdgePoint>& pts, const std::
 
 // Y-junction gap closing: an open chain end gets the nearest point ahead of it, within `gap` px, of another
 // chain (or of a part of itself more than 2 gap + 1 px away along the chain) appended, so the lines meet.
-void close_junction_gaps(std::vector<EdgeChain>& chains, const std::vector<std::vector<int>>& pixels, int w, int h,
-                         double gap) {
+void close_junction_gaps(std::vector<EdgeChain>& chains, const std::vector<std::vector<int>>& ids,
+                         const EdgePoints& edges, int w, int h, double gap) {
   struct Owner {
     int chain, point;
   };
-  std::vector<Owner> owner(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), Owner{-1, -1});
+  std::vector<Owner> owner(edges.pts.size(), Owner{-1, -1});  // edge point -> (chain, index in it)
   std::vector<std::vector<double>> arc(chains.size());
   for (std::size_t c = 0; c < chains.size(); ++c) {
     const auto& pts = chains[c].points;
     arc[c].resize(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
-      owner[static_cast<std::size_t>(pixels[c][i])] = {static_cast<int>(c), static_cast<int>(i)};
+      owner[static_cast<std::size_t>(ids[c][i])] = {static_cast<int>(c), static_cast<int>(i)};
       arc[c][i] = i == 0 ? 0 : arc[c][i - 1] + (pts[i] - pts[i - 1]).norm();
     }
   }
@@ -344,24 +393,27 @@ void close_junction_gaps(std::vector<EdgeChain>& chains, const std::vector<std::
       const std::size_t bi = end == 0 ? std::min<std::size_t>(3, n - 1) : n - 1 - std::min<std::size_t>(3, n - 1);
       const Eigen::Vector2d e = chain.points[ei];
       const Eigen::Vector2d t = (e - chain.points[bi]).normalized();
-      const int px = pixels[c][ei] % w, py = pixels[c][ei] / w;
+      const EdgePoint& ep = edges.pts[static_cast<std::size_t>(ids[c][ei])];
       double best_d = gap;
       Owner best{-1, -1};
-      for (int y = std::max(py - reach, 0); y <= std::min(py + reach, h - 1); ++y)
-        for (int x = std::max(px - reach, 0); x <= std::min(px + reach, w - 1); ++x) {
-          const Owner o = owner[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+      for (int y = std::max(ep.y - reach, 0); y <= std::min(ep.y + reach, h - 1); ++y) {
+        const auto row_end = edges.pts.begin() + edges.row_start[static_cast<std::size_t>(y) + 1];
+        auto it = std::lower_bound(edges.pts.begin() + edges.row_start[static_cast<std::size_t>(y)], row_end,
+                                   std::max(ep.x - reach, 0), [](const EdgePoint& p, int v) { return p.x < v; });
+        for (; it != row_end && it->x <= std::min(ep.x + reach, w - 1); ++it) {
+          const Owner o = owner[static_cast<std::size_t>(it - edges.pts.begin())];
           if (o.chain < 0) continue;
           if (o.chain == static_cast<int>(c) &&
               std::abs(arc[c][static_cast<std::size_t>(o.point)] - arc[c][ei]) <= 2 * gap + 1)
             continue;
-          const Eigen::Vector2d q = chains[static_cast<std::size_t>(o.chain)].points[static_cast<std::size_t>(o.point)];
-          const Eigen::Vector2d v = q - e;
+          const Eigen::Vector2d v = it->p - e;
           const double d = v.norm();
           if (d > best_d || d < 1e-12 || v.dot(t) < 0.3 * d) continue;
           if (d == best_d && best.chain >= 0) continue;
           best_d = d;
           best = o;
         }
+      }
       if (best.chain < 0) continue;
       const EdgeChain& other = chains[static_cast<std::size_t>(best.chain)];
       const auto bp = static_cast<std::size_t>(best.point);
@@ -389,53 +441,65 @@ void close_junction_gaps(std::vector<EdgeChain>& chains, const std::vector<std::
 }
 
 // Chains of fewer than two points are dropped with the short ones.
-std::vector<EdgeChain> chains_of(const Gradient& g, const CannyParams& params) {
-  const int w = g.mag.width, h = g.mag.height;
+std::vector<EdgeChain> chains_of(GradientRows& g, const CannyParams& params) {
+  const int w = g.width(), h = g.height();
   if (w == 0 || h == 0) return {};
-  std::vector<int> index;
-  const std::vector<EdgePoint> pts = edge_points(g, static_cast<float>(params.low), index);
-  const std::vector<RawChain> raw = link_chains(pts, index, w, h, g.is_signed, static_cast<float>(params.high));
+  const EdgePoints edges = edge_points(g, static_cast<float>(params.low));
+  const std::vector<RawChain> raw = link_chains(edges, w, h, g.is_signed(), static_cast<float>(params.high));
   // Chains of points, the short ones dropped.
   std::vector<EdgeChain> chains;
-  std::vector<std::vector<int>> pixels;
+  std::vector<std::vector<int>> ids;
   for (const RawChain& r : raw) {
     EdgeChain chain;
     chain.closed = r.closed;
-    std::vector<int> px;
     for (int id : r.ids) {
-      const EdgePoint& p = pts[static_cast<std::size_t>(id)];
+      const EdgePoint& p = edges.pts[static_cast<std::size_t>(id)];
       chain.points.push_back(p.p);
       chain.strength.push_back(p.mag);
-      px.push_back(p.pixel);
     }
     if (chain.points.size() < 2 || chain_length(chain) < params.min_length_px) continue;
     chains.push_back(std::move(chain));
-    pixels.push_back(std::move(px));
+    ids.push_back(r.ids);
   }
-  if (params.junction_gap_px > 0) close_junction_gaps(chains, pixels, w, h, params.junction_gap_px);
+  if (params.junction_gap_px > 0) close_junction_gaps(chains, ids, edges, w, h, params.junction_gap_px);
   return chains;
+}
+
+GradientRows scalar_rows(const Image<float>& image, double sigma_px) {
+  return GradientRows(image.pixels().data(), 1, image.width(), image.height(), sigma_px);
+}
+
+// Eigen::Vector3f is three packed floats: the channels are interleaved with stride 3.
+GradientRows tensor_rows(const Image<Eigen::Vector3f>& image, double sigma_px) {
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
+  return GradientRows(image.pixels().empty() ? nullptr : image.pixels().data()->data(), 3, image.width(),
+                      image.height(), sigma_px);
 }
 
 }  // namespace
 
 std::vector<EdgeChain> canny_chains(const Image<float>& image, const CannyParams& params) {
   check_canny_params(params);
-  return chains_of(scalar_gradient(image, params.sigma_px), params);
+  GradientRows g = scalar_rows(image, params.sigma_px);
+  return chains_of(g, params);
 }
 
 std::vector<EdgeChain> canny_chains(const Image<Eigen::Vector3f>& image, const CannyParams& params) {
   check_canny_params(params);
-  return chains_of(tensor_gradient(image, params.sigma_px), params);
+  GradientRows g = tensor_rows(image, params.sigma_px);
+  return chains_of(g, params);
 }
 
 Image<float> canny_gradient_magnitude(const Image<float>& image, double sigma_px) {
   require_in(sigma_px, 0, 10, {}, "canny.sigma_px");
-  return to_image(scalar_gradient(image, sigma_px).mag);
+  GradientRows g = scalar_rows(image, sigma_px);
+  return magnitude_image(g);
 }
 
 Image<float> canny_gradient_magnitude(const Image<Eigen::Vector3f>& image, double sigma_px) {
   require_in(sigma_px, 0, 10, {}, "canny.sigma_px");
-  return to_image(tensor_gradient(image, sigma_px).mag);
+  GradientRows g = tensor_rows(image, sigma_px);
+  return magnitude_image(g);
 }
 
 }  // namespace siv
