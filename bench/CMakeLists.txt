@@ -31,3 +31,18 @@ target_link_libraries(siv_light_bench PRIVATE siv_core siv_warnings benchmark::b
 add_executable(siv_gbuffer_bench gbuffer_bench.cpp)
 target_link_libraries(siv_gbuffer_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
 target_compile_definitions(siv_gbuffer_bench PRIVATE SIV_SAMPLE_CT="${SIV_SHARE_DIR}/sample/cranium.nrrd")
+
+# Sub-pixel Canny chains (src/lines/canny) on depth- and normal-like images and, when found, OpenCV's cv::Canny
+# on the same depth image. OpenCV (Debian: libopencv-dev) is optional and used by this benchmark only; SYSTEM
+# headers so that our warnings do not fire inside them.
+add_executable(siv_canny_bench canny_bench.cpp)
+target_link_libraries(siv_canny_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
+find_package(OpenCV QUIET COMPONENTS core imgproc)
+if(OpenCV_FOUND)
+  message(STATUS "siv_canny_bench: comparing with OpenCV ${OpenCV_VERSION}")
+  target_include_directories(siv_canny_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(siv_canny_bench PRIVATE ${OpenCV_LIBS})
+  target_compile_definitions(siv_canny_bench PRIVATE SIV_HAVE_OPENCV)
+else()
+  message(STATUS "siv_canny_bench: OpenCV not found (libopencv-dev), benchmarking without it")
+endif()
