@@ -31,3 +31,7 @@ target_link_libraries(siv_light_bench PRIVATE siv_core siv_warnings benchmark::b
 add_executable(siv_gbuffer_bench gbuffer_bench.cpp)
 target_link_libraries(siv_gbuffer_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
 target_compile_definitions(siv_gbuffer_bench PRIVATE SIV_SAMPLE_CT="${SIV_SHARE_DIR}/sample/cranium.nrrd")
+
+# Schneider Bézier fitting of noisy edge chains (src/lines/bezier_fit): 1000 chains of 200 points, points per second.
+add_executable(siv_bezier_bench bezier_bench.cpp)
+target_link_libraries(siv_bezier_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
