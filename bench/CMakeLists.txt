@@ -46,3 +46,7 @@ if(OpenCV_FOUND)
 else()
   message(STATUS "siv_canny_bench: OpenCV not found (libopencv-dev), benchmarking without it")
 endif()
+
+# Schneider Bézier fitting of noisy edge chains (src/lines/bezier_fit): 1000 chains of 200 points, points per second.
+add_executable(siv_bezier_bench bezier_bench.cpp)
+target_link_libraries(siv_bezier_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
