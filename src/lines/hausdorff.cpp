@@ -9,6 +9,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "core/rng.h"
 
@@ -247,12 +248,12 @@ double squared_distance_to_segment(const Eigen::Vector2d& p, const Segment& s) {
 }
 
 // The segments of the dominant chains (a lone point is a segment of length 0; a closed chain adds its
-// closing segment, as chain_length counts it) bucketed into cells at least `reach` wide, so that every segment
-// passing within `reach` of a point is listed in one of the 3 x 3 cells around the point's cell.
+// closing segment, as chain_length counts it) bucketed into cells no narrower than the reach, packed in one
+// array: cell c lists segments ids[start[c] .. start[c + 1]).
 struct SegmentGrid {
   Frame frame;
   std::vector<Segment> segments;
-  std::vector<std::vector<std::int32_t>> cells;  // row-major, indices into segments
+  std::vector<std::int32_t> start, ids;
 
   SegmentGrid(const std::vector<EdgeChain>& chains, double reach) {
     for (const EdgeChain& chain : chains) {
@@ -265,41 +266,59 @@ struct SegmentGrid {
     if (segments.empty()) return;
     Bounds bounds;
     for (const Segment& s : segments) bounds.add(s.p0), bounds.add(s.p1);
-    // 0.1 % wider than the reach, so that rounding never puts a point within reach two cells away
-    frame = make_frame(bounds, reach * 1.001, std::max(4.0 * static_cast<double>(segments.size()), 65536.0));
-    cells.assign(static_cast<std::size_t>(frame.nx) * frame.ny, {});
+    // At most about 4 cells per segment: with 2^20 cells of the reach (2 px over 2048^2) siv_hausdorff_bench's
+    // dedupe took 58 ms, almost all clearing memory; with 4 per segment (8 px cells) it takes 2.3 ms
+    frame = make_frame(bounds, reach, 4.0 * static_cast<double>(segments.size()) + 1024);
+    const std::size_t n_cells = static_cast<std::size_t>(frame.nx) * frame.ny;
 
     // A segment enters every cell that the bounding box of one of its pieces (each no longer than a cell) touches
+    std::vector<std::pair<std::int32_t, std::int32_t>> entries;  // (cell, segment)
+    std::vector<std::int32_t> mine;
     for (std::size_t k = 0; k < segments.size(); ++k) {
       const Segment& s = segments[k];
       const Eigen::Vector2d d = s.p1 - s.p0;
       const int pieces = std::max(1, static_cast<int>(std::ceil(d.norm() / frame.cell)));
+      mine.clear();
       for (int j = 0; j < pieces; ++j) {
         const Eigen::Vector2d a = s.p0 + d * (static_cast<double>(j) / pieces);
         const Eigen::Vector2d b = j + 1 == pieces ? s.p1 : Eigen::Vector2d(s.p0 + d * (static_cast<double>(j + 1) / pieces));
         const int xa = frame.column(std::min(a.x(), b.x())), xb = frame.column(std::max(a.x(), b.x()));
         const int ya = frame.row(std::min(a.y(), b.y())), yb = frame.row(std::max(a.y(), b.y()));
         for (int y = ya; y <= yb; ++y)
-          for (int x = xa; x <= xb; ++x) {
-            std::vector<std::int32_t>& cell = cells[static_cast<std::size_t>(y) * frame.nx + x];
-            if (cell.empty() || cell.back() != static_cast<std::int32_t>(k)) cell.push_back(static_cast<std::int32_t>(k));
-          }
+          for (int x = xa; x <= xb; ++x) mine.push_back(y * frame.nx + x);
       }
+      std::sort(mine.begin(), mine.end());
+      mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+      for (const std::int32_t c : mine) entries.emplace_back(c, static_cast<std::int32_t>(k));
     }
+    start.assign(n_cells + 1, 0);
+    for (const auto& [c, k] : entries) ++start[static_cast<std::size_t>(c) + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    ids.resize(entries.size());
+    for (const auto& [c, k] : entries) ids[static_cast<std::size_t>(start[static_cast<std::size_t>(c)]++)] = k;
+    std::copy_backward(start.begin(), start.end() - 1, start.end());  // the cursors ended at the next cell's start
+    start[0] = 0;
   }
 
-  // Whether some segment passes strictly closer than `reach` (at most the grid's reach) to p.
+  // Whether some segment passes strictly closer than `reach` to p. A segment point that near lies in a column
+  // between those of p.x -+ reach (the column of a coordinate grows with it), and every cell its piece spans
+  // lists the segment; the 0.1 % widening absorbs the rounding of p.x -+ reach.
   bool is_within(const Eigen::Vector2d& p, double reach) const {
     if (segments.empty()) return false;
-    const double fx = std::floor((p.x() - frame.origin.x()) / frame.cell);
-    const double fy = std::floor((p.y() - frame.origin.y()) / frame.cell);
-    if (fx < -1 || fy < -1 || fx > frame.nx || fy > frame.ny) return false;  // more than a cell outside the bounds
-    const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
+    const double r = reach * 1.001;
+    const Eigen::Vector2d far_corner = frame.origin + frame.cell * Eigen::Vector2d(frame.nx, frame.ny);
+    if (p.x() + r < frame.origin.x() || p.y() + r < frame.origin.y() || p.x() - r > far_corner.x() || p.y() - r > far_corner.y())
+      return false;
+    const int xa = frame.column(p.x() - r), xb = frame.column(p.x() + r);
+    const int ya = frame.row(p.y() - r), yb = frame.row(p.y() + r);
     const double reach_sq = reach * reach;
-    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, frame.ny - 1); ++y)
-      for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, frame.nx - 1); ++x)
-        for (const std::int32_t k : cells[static_cast<std::size_t>(y) * frame.nx + x])
-          if (squared_distance_to_segment(p, segments[static_cast<std::size_t>(k)]) < reach_sq) return true;
+    for (int y = ya; y <= yb; ++y)
+      for (int x = xa; x <= xb; ++x) {
+        const std::size_t c = static_cast<std::size_t>(y) * frame.nx + x;
+        for (std::int32_t i = start[c]; i < start[c + 1]; ++i)
+          if (squared_distance_to_segment(p, segments[static_cast<std::size_t>(ids[static_cast<std::size_t>(i)])]) < reach_sq)
+            return true;
+      }
     return false;
   }
 };
