@@ -31,3 +31,7 @@ target_link_libraries(siv_light_bench PRIVATE siv_core siv_warnings benchmark::b
 add_executable(siv_gbuffer_bench gbuffer_bench.cpp)
 target_link_libraries(siv_gbuffer_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
 target_compile_definitions(siv_gbuffer_bench PRIVATE SIV_SAMPLE_CT="${SIV_SHARE_DIR}/sample/cranium.nrrd")
+
+# Hausdorff distance (grid against brute force) and duplicate-edge removal (src/lines/hausdorff).
+add_executable(siv_hausdorff_bench hausdorff_bench.cpp)
+target_link_libraries(siv_hausdorff_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
