@@ -50,3 +50,7 @@ endif()
 # Schneider Bézier fitting of noisy edge chains (src/lines/bezier_fit): 1000 chains of 200 points, points per second.
 add_executable(siv_bezier_bench bezier_bench.cpp)
 target_link_libraries(siv_bezier_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
+
+# Hausdorff distance (grid against brute force) and duplicate-edge removal (src/lines/hausdorff).
+add_executable(siv_hausdorff_bench hausdorff_bench.cpp)
+target_link_libraries(siv_hausdorff_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
