@@ -138,6 +138,18 @@ std::vector<std::filesystem::path> dump_buffers(const Illustration& ill, const s
   files.emplace_back("light.png", grey_png(ill.light.raw, false));
   files.emplace_back("light_blurred.png", grey_png(ill.light.blurred, false));
   for (const TechniqueImage& t : ill.techniques) files.emplace_back(file_name_of(t.name), grey_png(t.ink, true));
+  const int w = ill.gbuffers.width(), h = ill.gbuffers.height();
+  const OutlineEdges& e = ill.edges;
+  if (!e.depth_gradient.empty() || !e.normal_gradient.empty() || !e.silhouettes.empty()) {
+    // The edges as the thesis's outline dialog shows them: black lines on white.
+    std::vector<EdgeChain> combined = e.silhouettes;
+    combined.insert(combined.end(), e.depth.begin(), e.depth.end());
+    combined.insert(combined.end(), e.normal.begin(), e.normal.end());
+    files.emplace_back("edges_silhouette.png", grey_png(draw_chains(e.silhouettes, w, h), true));
+    files.emplace_back("edges_depth.png", grey_png(draw_chains(e.depth_raw, w, h), true));
+    files.emplace_back("edges_normal.png", grey_png(draw_chains(e.normal_raw, w, h), true));
+    files.emplace_back("edges_combined.png", grey_png(draw_chains(combined, w, h), true));
+  }
 
   for (const auto& [name, bytes] : files) refuse_overwrite(dir / name, force);
   std::filesystem::create_directories(dir);

@@ -1,6 +1,6 @@
 // --dump-buffers: the intermediate images of an illustration as PNG files, the thesis's dialogs for a
 // terminal: depth, normals, the interest-label map with a legend of label colours, the coverage field,
-// the light map and its blurred copy, and each technique's own image.
+// the light map and its blurred copy, each technique's own image, and the outline edges.
 #pragma once
 
 #include <filesystem>

@@ -37,6 +37,7 @@ add_library(siv_core STATIC
   light/light_map.cpp
   npr/silhouette.cpp
   npr/shading.cpp
+  npr/outline.cpp
   style/style.cpp
   illustrate/illustrate.cpp
   lines/edge_chain.cpp

@@ -27,6 +27,7 @@ add_executable(siv_tests
   light/light_map_test.cpp
   npr/silhouette_test.cpp
   npr/shading_test.cpp
+  npr/outline_test.cpp
   style/style_test.cpp
   illustrate/illustrate_test.cpp
   lines/canny_test.cpp

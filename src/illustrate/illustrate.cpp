@@ -101,6 +101,22 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
     }
     report("techniques", static_cast<double>(i + 1) / static_cast<double>(drawn.size()));
   }
+
+  // Outlines: edges found once over the whole image, then each label keeps the pieces in front of it. Line
+  // layers go above every wash.
+  const bool any_outline = std::any_of(drawn.begin(), drawn.end(), [&](int l) { return style.label_style(l).outline.has_value(); });
+  if (any_outline) {
+    report("outlines", 0);
+    out.edges = detect_outline_edges(out.gbuffers, camera, style.outline);
+    for (const int label : drawn) {
+      const LabelStyle ls = style.label_style(label);
+      if (!ls.outline) continue;
+      Layer layer = outline_layer(out.edges, out.gbuffers, out.light, static_cast<std::uint8_t>(label), *ls.outline,
+                                  style.outline, layer_name(style, segmentation, label, "outline"));
+      if (!layer.strokes.empty()) out.drawing.layers.push_back(std::move(layer));
+    }
+    report("outlines", 1);
+  }
   return out;
 }
 

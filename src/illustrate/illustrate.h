@@ -11,6 +11,7 @@
 #include "gbuffer/gbuffers.h"
 #include "gbuffer/raycast.h"
 #include "light/light_map.h"
+#include "npr/outline.h"
 #include "segment/segmentation.h"
 #include "style/style.h"
 #include "volume/volume.h"
@@ -43,6 +44,7 @@ struct Illustration {
   GBuffers gbuffers;
   LightMap light;
   std::vector<TechniqueImage> techniques;
+  OutlineEdges edges;  // empty unless a drawn label has outlines
   Drawing drawing;
 };
 

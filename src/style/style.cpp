@@ -151,6 +151,79 @@ std::optional<ShadingLabelParams> read_shading_technique(const Reader& r, const 
   return p;
 }
 
+std::optional<OutlineLabelParams> read_outline_technique(const Reader& r, const json& v, const std::string& path) {
+  if (v.is_boolean()) {
+    if (!v.get<bool>()) return std::nullopt;
+    r.fail(path, "must be an object of parameters or false, found true (write {} for the default parameters)");
+  }
+  if (!v.is_object()) r.fail(path, std::string("must be an object of parameters or false, found ") + Reader::type_name(v));
+  r.only_keys(v, path, {"width_pt", "width_from_light", "width_from_depth", "width_min_pt", "width_max_pt", "shade",
+                        "shade_from_light", "shade_min", "shade_max"});
+  OutlineLabelParams p;
+  r.read_number(v, path, "width_pt", p.width_pt);
+  r.read_number(v, path, "width_min_pt", p.width_min_pt);
+  r.read_number(v, path, "width_max_pt", p.width_max_pt);
+  r.read_number(v, path, "shade", p.shade);
+  r.read_number(v, path, "shade_min", p.shade_min);
+  r.read_number(v, path, "shade_max", p.shade_max);
+  if (const json* b = Reader::optional(v, "width_from_light")) p.width_from_light = r.boolean(*b, path + ".width_from_light");
+  if (const json* b = Reader::optional(v, "width_from_depth")) p.width_from_depth = r.boolean(*b, path + ".width_from_depth");
+  if (const json* b = Reader::optional(v, "shade_from_light")) p.shade_from_light = r.boolean(*b, path + ".shade_from_light");
+  check_outline_params(p, r.file, path);
+  return p;
+}
+
+CannyParams read_canny(const Reader& r, const json& v, const std::string& path, CannyParams p) {
+  r.expect_object(v, path);
+  r.only_keys(v, path, {"sigma_px", "high", "low", "min_length_px", "junction_gap_px"});
+  r.read_number(v, path, "sigma_px", p.sigma_px);
+  r.read_number(v, path, "high", p.high);
+  r.read_number(v, path, "low", p.low);
+  r.read_number(v, path, "min_length_px", p.min_length_px);
+  r.read_number(v, path, "junction_gap_px", p.junction_gap_px);
+  return p;
+}
+
+OutlineGlobalParams read_outline_global(const Reader& r, const json& v) {
+  r.expect_object(v, "outline");
+  r.only_keys(v, "outline", {"silhouettes", "depth_edges", "normal_edges", "depth", "normal", "depth_jump_px", "hausdorff_px",
+                             "dominance", "fit_tolerance_px", "corner_angle_deg", "fit_iterations", "min_length_px"});
+  OutlineGlobalParams p;
+  if (const json* b = Reader::optional(v, "silhouettes")) p.silhouettes = r.boolean(*b, "outline.silhouettes");
+  if (const json* b = Reader::optional(v, "depth_edges")) p.depth_edges = r.boolean(*b, "outline.depth_edges");
+  if (const json* b = Reader::optional(v, "normal_edges")) p.normal_edges = r.boolean(*b, "outline.normal_edges");
+  if (const json* c = Reader::optional(v, "depth")) p.depth = read_canny(r, *c, "outline.depth", p.depth);
+  if (const json* c = Reader::optional(v, "normal")) p.normal = read_canny(r, *c, "outline.normal", p.normal);
+  r.read_number(v, "outline", "depth_jump_px", p.depth_jump_px);
+  r.read_number(v, "outline", "hausdorff_px", p.hausdorff_px);
+  if (const json* d = Reader::optional(v, "dominance"))
+    p.dominance = r.name<EdgeDominance>(*d, "outline.dominance",
+                                        [](std::string_view n) -> std::optional<EdgeDominance> {
+                                          if (n == "depth") return EdgeDominance::Depth;
+                                          if (n == "normal") return EdgeDominance::Normal;
+                                          return std::nullopt;
+                                        },
+                                        {"depth", "normal"});
+  r.read_number(v, "outline", "fit_tolerance_px", p.fit.tolerance_px);
+  r.read_number(v, "outline", "corner_angle_deg", p.fit.corner_angle_deg);
+  if (const json* i = Reader::optional(v, "fit_iterations"))
+    p.fit.max_iterations = static_cast<int>(r.integer(*i, "outline.fit_iterations", 0, 100));
+  r.read_number(v, "outline", "min_length_px", p.min_length_px);
+  check_outline_params(p, r.file, "outline");
+  return p;
+}
+
+json canny_json(const CannyParams& c) {
+  return {{"sigma_px", c.sigma_px}, {"high", c.high}, {"low", c.low}, {"min_length_px", c.min_length_px},
+          {"junction_gap_px", c.junction_gap_px}};
+}
+
+json outline_label_json(const OutlineLabelParams& p) {
+  return {{"width_pt", p.width_pt},         {"width_from_light", p.width_from_light}, {"width_from_depth", p.width_from_depth},
+          {"width_min_pt", p.width_min_pt}, {"width_max_pt", p.width_max_pt},         {"shade", p.shade},
+          {"shade_from_light", p.shade_from_light}, {"shade_min", p.shade_min},       {"shade_max", p.shade_max}};
+}
+
 std::string read_label_name(const Reader& r, const json& v, const std::string& path) {
   const std::string name = r.string(v, path);
   if (name.empty()) r.fail(path, "a label name must not be empty (leave the key out for \"label N\")");
@@ -164,9 +237,9 @@ std::string read_label_name(const Reader& r, const json& v, const std::string& p
 LabelStyle read_label(const Reader& r, const json& v, const std::string& path, bool is_default) {
   r.expect_object(v, path);
   if (is_default)
-    r.only_keys(v, path, {"draw", "shading"});
+    r.only_keys(v, path, {"draw", "shading", "outline"});
   else
-    r.only_keys(v, path, {"name", "draw", "shading"});
+    r.only_keys(v, path, {"name", "draw", "shading", "outline"});
   LabelStyle l;
   if (const json* n = Reader::optional(v, "name")) l.name = read_label_name(r, *n, path + ".name");
   if (const json* d = Reader::optional(v, "draw")) l.draw = r.boolean(*d, path + ".draw");
@@ -174,6 +247,10 @@ LabelStyle read_label(const Reader& r, const json& v, const std::string& path, b
     l.shading = read_shading_technique(r, *t, path + ".shading");
   else
     l.inherits_shading = !is_default;
+  if (const json* t = Reader::optional(v, "outline"))
+    l.outline = read_outline_technique(r, *t, path + ".outline");
+  else
+    l.inherits_outline = !is_default;
   return l;
 }
 
@@ -203,6 +280,7 @@ json label_json(const LabelStyle& l, bool is_default) {
   j["draw"] = l.draw;
   if (is_default || !l.inherits_shading)
     j["shading"] = l.shading ? json{{"threshold", l.shading->threshold}} : json(false);
+  if (is_default || !l.inherits_outline) j["outline"] = l.outline ? outline_label_json(*l.outline) : json(false);
   return j;
 }
 
@@ -222,16 +300,20 @@ LabelStyle Style::label_style(int label) const {
   if (label < 1 || label > kMaxLabel) return off;
   const auto default_shading =
       default_label && !default_label->inherits_shading ? default_label->shading : std::nullopt;
+  const auto default_outline =
+      default_label && !default_label->inherits_outline ? default_label->outline : std::nullopt;
   if (const auto it = labels.find(label); it != labels.end()) {
     LabelStyle s = it->second;
     if (s.inherits_shading) s.shading = default_shading;
-    s.inherits_shading = false;
+    if (s.inherits_outline) s.outline = default_outline;
+    s.inherits_shading = s.inherits_outline = false;
     return s;
   }
   if (!default_label) return off;
   LabelStyle s;
   s.draw = default_label->draw;
   s.shading = default_shading;
+  s.outline = default_outline;
   return s;
 }
 
@@ -246,7 +328,7 @@ Style parse_style(const nlohmann::json& root, const std::filesystem::path& file)
   const Reader r{{file}};
   if (!root.is_object())
     r.fail("", std::string("a style must be a JSON object, found ") + Reader::type_name(root));
-  r.only_keys(root, "", {"format", "version", "page", "background", "gbuffer", "light", "shading", "labels"});
+  r.only_keys(root, "", {"format", "version", "page", "background", "gbuffer", "light", "shading", "outline", "labels"});
 
   // Format and version
   const json* format = Reader::optional(root, "format");
@@ -287,6 +369,7 @@ Style parse_style(const nlohmann::json& root, const std::filesystem::path& file)
     r.read_number(*v, "shading", "shade_maximum", s.shading.shade_maximum);
     check_shading_params(s.shading, file, "shading");
   }
+  if (const json* v = Reader::optional(root, "outline")) s.outline = read_outline_global(r, *v);
   if (const json* v = Reader::optional(root, "labels")) read_labels(r, *v, s);
   return s;
 }
@@ -316,6 +399,19 @@ nlohmann::json style_to_json(const Style& s) {
                 {"specular", s.light.specular},         {"specular_exponent", s.light.specular_exponent},
                 {"value_weight", s.light.value_weight}, {"blur_sigma_mm", s.light_blur_sigma_mm}};
   j["shading"] = {{"shade_maximum", s.shading.shade_maximum}};
+  const OutlineGlobalParams& o = s.outline;
+  j["outline"] = {{"silhouettes", o.silhouettes},
+                  {"depth_edges", o.depth_edges},
+                  {"normal_edges", o.normal_edges},
+                  {"depth", canny_json(o.depth)},
+                  {"normal", canny_json(o.normal)},
+                  {"depth_jump_px", o.depth_jump_px},
+                  {"hausdorff_px", o.hausdorff_px},
+                  {"dominance", o.dominance == EdgeDominance::Depth ? "depth" : "normal"},
+                  {"fit_tolerance_px", o.fit.tolerance_px},
+                  {"corner_angle_deg", o.fit.corner_angle_deg},
+                  {"fit_iterations", o.fit.max_iterations},
+                  {"min_length_px", o.min_length_px}};
   json labels = json::object();
   if (s.default_label) labels["default"] = label_json(*s.default_label, true);
   for (const auto& [label, style] : s.labels) labels[std::to_string(label)] = label_json(style, false);

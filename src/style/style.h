@@ -17,6 +17,7 @@
 #include "gbuffer/gradient.h"
 #include "gbuffer/raycast.h"
 #include "light/light_map.h"
+#include "npr/outline.h"
 #include "npr/shading.h"
 
 namespace siv {
@@ -49,7 +50,10 @@ struct LabelStyle {
   bool draw = true;
   std::optional<ShadingLabelParams> shading;
   bool inherits_shading = false;  // "labels.N" only: "shading" was absent, take the default's
-  bool is_drawn() const { return draw && shading.has_value(); }  // meaningful on label_style()'s result
+  std::optional<OutlineLabelParams> outline;
+  bool inherits_outline = false;  // "labels.N" only: "outline" was absent, take the default's
+  // Meaningful on label_style()'s result.
+  bool is_drawn() const { return draw && (shading.has_value() || outline.has_value()); }
   friend bool operator==(const LabelStyle&, const LabelStyle&) = default;
 };
 
@@ -60,6 +64,7 @@ struct Style {
   LightParams light;               // its blur_sigma_px is not read from the file: see light_blur_sigma_mm
   double light_blur_sigma_mm = 0.2;  // light-map blur on the page, mm (resolution independent); 0..20
   ShadingGlobalParams shading;
+  OutlineGlobalParams outline;
   std::optional<LabelStyle> default_label;  // "labels.default": for every label not listed
   std::map<int, LabelStyle> labels;         // "labels.N", N in 1..255
 

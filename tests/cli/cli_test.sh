@@ -196,6 +196,14 @@ run render --volume "$ct" --segmentation "$tmp/demo/cranium.seg.nrrd" --camera "
 check "render with a saved camera exits 0" rc_is 0
 check "the saved camera gives the same SVG" cmp -s "$tmp/left.svg" "$tmp/left2.svg"
 
+run render --session "$tmp/demo/cranium.session.json" --style outline --size 256 -o "$tmp/lines.svg" --dump-buffers "$tmp/lines" -q
+check "render with the outline preset exits 0" rc_is 0
+check "the outline drawing has strokes" out_has "strokes"
+check "the outline SVG has an outline layer" grep -q 'skull/outline' "$tmp/lines.svg"
+for f in edges_silhouette edges_depth edges_normal edges_combined; do
+  check "dump-buffers writes $f.png" test -s "$tmp/lines/$f.png"
+done
+
 run render --session "$tmp/demo/cranium.session.json" -o "$tmp/x.tiff"
 check "an unknown output format exits 2" rc_is 2
 check "the error names the output" err_has "x.tiff"

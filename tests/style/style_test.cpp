@@ -154,11 +154,11 @@ TEST_CASE("A style written to JSON reads back equal", "[style]") {
   SECTION("labels of every kind: inherited, off, own parameters, not drawn, named") {
     Style s;
     s.background = Polarity::WhiteOnBlack;
-    s.default_label = LabelStyle{"", true, ShadingLabelParams{0.25}, false};
-    s.labels[1] = LabelStyle{"skull", true, std::nullopt, true};
-    s.labels[2] = LabelStyle{"brain", true, std::nullopt, false};
-    s.labels[3] = LabelStyle{"", false, ShadingLabelParams{0.5}, false};
-    s.labels[255] = LabelStyle{"last", true, ShadingLabelParams{0}, false};
+    s.default_label = LabelStyle{"", true, ShadingLabelParams{0.25}, false, std::nullopt, false};
+    s.labels[1] = LabelStyle{"skull", true, std::nullopt, true, std::nullopt, false};
+    s.labels[2] = LabelStyle{"brain", true, std::nullopt, false, std::nullopt, false};
+    s.labels[3] = LabelStyle{"", false, ShadingLabelParams{0.5}, false, std::nullopt, false};
+    s.labels[255] = LabelStyle{"last", true, ShadingLabelParams{0}, false, std::nullopt, false};
     const json j = style_to_json(s);
     CHECK(parse_style(j) == s);
     CHECK(parse_style(json::parse(j.dump())) == s);
@@ -199,8 +199,8 @@ TEST_CASE("Missing keys take the defaults", "[style]") {
   expected.page.width_mm = 200;
   expected.light.theta_deg = 45;
   expected.default_label =
-      LabelStyle{"", true, std::nullopt, false};  // in the default, a missing technique is off
-  expected.labels[4] = LabelStyle{"", true, std::nullopt, true};  // in an entry, it is inherited
+      LabelStyle{"", true, std::nullopt, false, std::nullopt, false};  // in the default, a missing technique is off
+  expected.labels[4] = LabelStyle{"", true, std::nullopt, true, std::nullopt, true};  // in an entry, it is inherited
   CHECK(partial == expected);
   CHECK(parse_style(json::parse(R"({"format": "siv-style", "labels": {"default": {"shading": {}}}})"))
             .default_label->shading == ShadingLabelParams{});
@@ -433,8 +433,8 @@ TEST_CASE("read_style names the file for unreadable files, syntax errors and bad
 
   SECTION("a good file reads back what was written") {
     Style s;
-    s.default_label = LabelStyle{"", true, ShadingLabelParams{0.3}, false};
-    s.labels[7] = LabelStyle{"jaw", true, std::nullopt, true};
+    s.default_label = LabelStyle{"", true, ShadingLabelParams{0.3}, false, std::nullopt, false};
+    s.labels[7] = LabelStyle{"jaw", true, std::nullopt, true, std::nullopt, false};
     const auto path = dir / "good.json";
     write_text(path, style_to_json(s).dump(2));
     CHECK(read_style(path) == s);
@@ -468,7 +468,7 @@ TEST_CASE("A label entry overrides the default technique by technique", "[style]
     for (int label = 0; label <= 256; ++label) CHECK_FALSE(s.label_style(label).inherits_shading);
   }
   SECTION("an unlisted label gets the default") {
-    CHECK(s.label_style(7) == LabelStyle{"", true, ShadingLabelParams{0.2}, false});
+    CHECK(s.label_style(7) == LabelStyle{"", true, ShadingLabelParams{0.2}, false, std::nullopt, false});
     CHECK(s.label_style(255).is_drawn());
   }
   SECTION("labels outside 1..255 are never drawn") {
@@ -584,7 +584,7 @@ TEST_CASE("The presets README documents every key of the style format", "[style]
   const std::string readme = read_text_file(presets_dir() / "README.md");
   Style s;
   s.default_label = LabelStyle{};
-  s.labels[1] = LabelStyle{"skull", true, ShadingLabelParams{}, false};
+  s.labels[1] = LabelStyle{"skull", true, ShadingLabelParams{}, false, std::nullopt, false};
   std::set<std::string> paths;
   key_paths(style_to_json(s), "", paths);
   CHECK(paths.count("labels.N.shading.threshold") == 1);
@@ -596,4 +596,31 @@ TEST_CASE("The presets README documents every key of the style format", "[style]
     INFO("preset " << name);
     CHECK(readme.find("`" + name + "`") != std::string::npos);
   }
+}
+
+TEST_CASE("Outline settings read, merge and round-trip, and their errors name the key", "[style]") {
+  const json j = json::parse(R"({"format": "siv-style",
+    "outline": {"depth": {"high": 3, "low": 1}, "normal_edges": false, "dominance": "normal", "fit_tolerance_px": 0.8},
+    "labels": {"default": {"outline": {"width_from_light": true}}, "2": {"outline": false}, "3": {"shading": {}}}})");
+  const Style s = parse_style(j);
+  CHECK(s.outline.depth.high == 3);
+  CHECK(s.outline.depth.low == 1);
+  CHECK_FALSE(s.outline.normal_edges);
+  CHECK(s.outline.dominance == EdgeDominance::Normal);
+  CHECK(s.outline.fit.tolerance_px == 0.8);
+  REQUIRE(s.label_style(1).outline);
+  CHECK(s.label_style(1).outline->width_from_light);
+  CHECK_FALSE(s.label_style(2).outline);       // turned off
+  CHECK(s.label_style(3).outline);             // inherited beside its own shading
+  CHECK(s.label_style(3).shading);
+  CHECK(s.label_style(1).is_drawn());          // an outline alone draws a label
+  CHECK(parse_style(style_to_json(s)) == s);
+
+  check_names(with("outline.depth.hgh", 1), "outline.depth.hgh");
+  check_names(with("outline.dominance", "silhouette"), "outline.dominance");
+  check_names(with("outline.depth.low", 5), "outline.depth.high");  // low above the default high
+  check_names(with("outline.hausdorff_px", -1), "outline.hausdorff_px");
+  check_names(with("labels.1.outline.width_min_pt", 3), "labels.1.outline.width_min_pt");  // above max
+  check_names(with("labels.1.outline.shade", 2), "labels.1.outline.shade");
+  check_names(with("labels.1.outline", true), "labels.1.outline");
 }

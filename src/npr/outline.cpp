@@ -1,0 +1,271 @@
+// Outlines: edge detection once per image, de-duplication, assignment to labels, Bézier fitting, line styles.
+#include "npr/outline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "core/checks.h"
+#include "lines/hausdorff.h"
+#include "npr/silhouette.h"
+
+namespace siv {
+namespace {
+
+constexpr double kSilhouetteStrength = 1e9;  // silhouettes are not thresholded: they dominate everything
+
+// The hit pixel nearest the viewer among the 3 x 3 pixels around image point p, or {-1, -1}.
+Eigen::Vector2i front_pixel(const GBuffers& g, const Eigen::Vector2d& p) {
+  const int cx = static_cast<int>(std::floor(p.x())), cy = static_cast<int>(std::floor(p.y()));
+  Eigen::Vector2i best(-1, -1);
+  float best_depth = std::numeric_limits<float>::infinity();
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int x = cx + dx, y = cy + dy;
+      if (!g.label.contains(x, y) || !g.is_hit(x, y)) continue;
+      if (g.depth_mm(x, y) < best_depth) best_depth = g.depth_mm(x, y), best = {x, y};
+    }
+  return best;
+}
+
+// Whether the depth step at image point p is an occlusion: some 4-neighbour pair among the 3 x 3 pixels
+// around it differs in depth (px) by more than the larger of their surfaces' slopes (from the camera-space
+// normals) plus `jump_px`, or one of them is background.
+bool is_occlusion(const GBuffers& g, const Image<float>& depth_px, const Eigen::Matrix3f& camera_from_world,
+                  const Eigen::Vector2d& p, double jump_px) {
+  const auto slope = [&](int x, int y) {
+    const Eigen::Vector3f n = camera_from_world * g.normal(x, y);
+    return std::hypot(n.x(), n.y()) / std::max(std::abs(n.z()), 0.05f);
+  };
+  const int cx = static_cast<int>(std::floor(p.x())), cy = static_cast<int>(std::floor(p.y()));
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int x = cx + dx, y = cy + dy;
+      if (!g.label.contains(x, y)) continue;
+      for (const auto& [ox, oy] : {std::pair{1, 0}, std::pair{0, 1}}) {
+        const int x2 = x + ox, y2 = y + oy;
+        if (!g.label.contains(x2, y2)) continue;
+        const bool hit1 = g.is_hit(x, y), hit2 = g.is_hit(x2, y2);
+        if (hit1 != hit2) return true;
+        if (!hit1) continue;
+        const double step = std::abs(depth_px(x, y) - depth_px(x2, y2));
+        if (step > std::max(slope(x, y), slope(x2, y2)) + jump_px) return true;
+      }
+    }
+  return false;
+}
+
+// Keeps the runs of a chain's points that pass `keep`.
+std::vector<EdgeChain> filter_points(const std::vector<EdgeChain>& chains, double min_length_px,
+                                     const std::function<bool(const Eigen::Vector2d&)>& keep) {
+  std::vector<EdgeChain> out;
+  for (const EdgeChain& c : chains) {
+    EdgeChain run;
+    const auto flush = [&] {
+      if (run.points.size() >= 2 && chain_length(run) >= min_length_px) out.push_back(run);
+      run = {};
+    };
+    bool all = true;
+    for (std::size_t k = 0; k < c.points.size(); ++k) {
+      if (keep(c.points[k])) {
+        run.points.push_back(c.points[k]);
+        run.strength.push_back(c.strength[k]);
+      } else {
+        all = false;
+        flush();
+      }
+    }
+    if (all) run.closed = c.closed;
+    flush();
+  }
+  return out;
+}
+
+std::vector<EdgeChain> concat(const std::vector<EdgeChain>& a, const std::vector<EdgeChain>& b) {
+  std::vector<EdgeChain> out = a;
+  out.insert(out.end(), b.begin(), b.end());
+  return out;
+}
+
+}  // namespace
+
+bool operator==(const OutlineGlobalParams& a, const OutlineGlobalParams& b) {
+  const auto canny_eq = [](const CannyParams& x, const CannyParams& y) {
+    return x.sigma_px == y.sigma_px && x.high == y.high && x.low == y.low && x.min_length_px == y.min_length_px &&
+           x.junction_gap_px == y.junction_gap_px;
+  };
+  return a.silhouettes == b.silhouettes && a.depth_edges == b.depth_edges && a.normal_edges == b.normal_edges &&
+         canny_eq(a.depth, b.depth) && canny_eq(a.normal, b.normal) && a.depth_jump_px == b.depth_jump_px &&
+         a.hausdorff_px == b.hausdorff_px &&
+         a.dominance == b.dominance && a.fit.tolerance_px == b.fit.tolerance_px &&
+         a.fit.corner_angle_deg == b.fit.corner_angle_deg && a.fit.max_iterations == b.fit.max_iterations &&
+         a.min_length_px == b.min_length_px;
+}
+
+void check_outline_params(const OutlineGlobalParams& p, const std::filesystem::path& file, const std::string& where) {
+  check_canny_params(p.depth, file, where + ".depth");
+  check_canny_params(p.normal, file, where + ".normal");
+  require_in(p.depth_jump_px, 0, 1000, file, where + ".depth_jump_px");
+  require_in(p.hausdorff_px, 0, 20, file, where + ".hausdorff_px");
+  require_above(p.fit.tolerance_px, 0, 20, file, where + ".fit_tolerance_px");
+  require_in(p.fit.corner_angle_deg, 0, 180, file, where + ".corner_angle_deg");
+  require_int_in(p.fit.max_iterations, 0, 100, file, where + ".fit_iterations");
+  require_in(p.min_length_px, 0, 1000, file, where + ".min_length_px");
+}
+
+void check_outline_params(const OutlineLabelParams& p, const std::filesystem::path& file, const std::string& where) {
+  require_above(p.width_pt, 0, 50, file, where + ".width_pt");
+  require_above(p.width_min_pt, 0, 50, file, where + ".width_min_pt");
+  require_above(p.width_max_pt, 0, 50, file, where + ".width_max_pt");
+  if (p.width_min_pt > p.width_max_pt)
+    throw InputError(file, where + ".width_min_pt", "must not exceed width_max_pt");
+  require_in(p.shade, 0, 1, file, where + ".shade");
+  require_in(p.shade_min, 0, 1, file, where + ".shade_min");
+  require_in(p.shade_max, 0, 1, file, where + ".shade_max");
+  if (p.shade_min > p.shade_max) throw InputError(file, where + ".shade_min", "must not exceed shade_max");
+}
+
+OutlineEdges detect_outline_edges(const GBuffers& g, const Camera& camera, const OutlineGlobalParams& params) {
+  check_outline_params(params);
+  OutlineEdges e;
+  const int w = g.width(), h = g.height();
+
+  // Depth in px (so its gradient is a slope), the background well behind the farthest hit: silhouettes are
+  // steps. Normals as they are, the background (0, 0, 0).
+  const double mm_px = mm_per_px(camera);
+  float far = -std::numeric_limits<float>::infinity();
+  std::vector<std::uint8_t> present(256, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (g.is_hit(x, y)) far = std::max(far, static_cast<float>(g.depth_mm(x, y) / mm_px)), present[g.label(x, y)] = 1;
+  if (!std::isfinite(far)) return e;
+  Image<float> depth(w, h, far + 50.0f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (g.is_hit(x, y)) depth(x, y) = static_cast<float>(g.depth_mm(x, y) / mm_px);
+
+  // Silhouettes: the outline of every label region, sub-pixel, from the coverage field.
+  if (params.silhouettes)
+    for (int label = 1; label < 256; ++label) {
+      if (!present[static_cast<std::size_t>(label)]) continue;
+      for (const ClipSubpath& s : label_region_clip(g, static_cast<std::uint8_t>(label)).subpaths) {
+        EdgeChain c;
+        c.points = s.points;
+        c.strength.assign(s.points.size(), kSilhouetteStrength);
+        c.closed = true;
+        e.silhouettes.push_back(std::move(c));
+        e.silhouette_label.push_back(static_cast<std::uint8_t>(label));
+      }
+    }
+
+  if (params.depth_edges) {
+    e.depth_raw = canny_chains(depth, params.depth);
+    if (params.depth_jump_px > 0) {
+      const Eigen::Matrix3f camera_from_world = camera.world_from_camera.toRotationMatrix().transpose().cast<float>();
+      e.depth_raw = filter_points(e.depth_raw, params.min_length_px, [&](const Eigen::Vector2d& p) {
+        return is_occlusion(g, depth, camera_from_world, p, params.depth_jump_px);
+      });
+    }
+    e.depth_gradient = canny_gradient_magnitude(depth, params.depth.sigma_px);
+  }
+  if (params.normal_edges) {
+    e.normal_raw = canny_chains(g.normal, params.normal);
+    e.normal_gradient = canny_gradient_magnitude(g.normal, params.normal.sigma_px);
+  }
+
+  // De-duplication: silhouettes dominate both, then the user's dominance decides between depth and normal.
+  const double t = params.hausdorff_px;
+  if (params.dominance == EdgeDominance::Depth) {
+    e.depth = remove_near_duplicates(e.silhouettes, e.depth_raw, t, params.min_length_px);
+    e.normal = remove_near_duplicates(concat(e.silhouettes, e.depth), e.normal_raw, t, params.min_length_px);
+  } else {
+    e.normal = remove_near_duplicates(e.silhouettes, e.normal_raw, t, params.min_length_px);
+    e.depth = remove_near_duplicates(concat(e.silhouettes, e.normal), e.depth_raw, t, params.min_length_px);
+  }
+  return e;
+}
+
+Layer outline_layer(const OutlineEdges& edges, const GBuffers& g, const LightMap& light, std::uint8_t label,
+                    const OutlineLabelParams& lp, const OutlineGlobalParams& global, std::string name) {
+  check_outline_params(lp);
+  Layer layer;
+  layer.name = std::move(name);
+
+  // The pieces of this label: its silhouettes whole, and the runs of edge points whose front pixel is its.
+  std::vector<EdgeChain> pieces;
+  for (std::size_t i = 0; i < edges.silhouettes.size(); ++i)
+    if (edges.silhouette_label[i] == label) pieces.push_back(edges.silhouettes[i]);
+  for (const auto* set : {&edges.depth, &edges.normal})
+    for (const EdgeChain& c : *set) {
+      EdgeChain run;
+      const auto flush = [&] {
+        if (run.points.size() >= 2 && chain_length(run) >= global.min_length_px) pieces.push_back(run);
+        run = {};
+      };
+      for (std::size_t k = 0; k < c.points.size(); ++k) {
+        const Eigen::Vector2i f = front_pixel(g, c.points[k]);
+        if (f.x() >= 0 && g.label(f.x(), f.y()) == label) {
+          run.points.push_back(c.points[k]);
+          run.strength.push_back(k < c.strength.size() ? c.strength[k] : 0);
+        } else {
+          flush();
+        }
+      }
+      const bool whole = run.points.size() == c.points.size();
+      if (whole) run.closed = c.closed;
+      flush();
+    }
+
+  // The depth range of the label's hits, for width from depth.
+  float near = std::numeric_limits<float>::infinity(), far = -near;
+  for (int y = 0; y < g.height(); ++y)
+    for (int x = 0; x < g.width(); ++x)
+      if (g.label(x, y) == label) near = std::min(near, g.depth_mm(x, y)), far = std::max(far, g.depth_mm(x, y));
+
+  for (const EdgeChain& piece : pieces) {
+    const BezierChain fit = fit_bezier_chain(piece.points, piece.closed, global.fit);
+    if (fit.nodes.size() < 2) continue;
+    Stroke s;
+    s.kind = CurveKind::Bezier;
+    s.controls = fit.controls;
+    for (const Eigen::Vector2d& p : fit.nodes) {
+      StrokeNode n;
+      n.p = p;
+      const Eigen::Vector2i f = front_pixel(g, p);
+      const double darkness = f.x() >= 0 ? 1.0 - std::clamp(double(light.blurred(f.x(), f.y())), 0.0, 1.0) : 0.5;
+      double width = lp.width_pt;
+      if (lp.width_from_light) width = lp.width_min_pt + darkness * (lp.width_max_pt - lp.width_min_pt);
+      if (lp.width_from_depth && f.x() >= 0 && far > near) {
+        const double t = (g.depth_mm(f.x(), f.y()) - near) / (far - near);
+        const double by_depth = lp.width_max_pt - t * (lp.width_max_pt - lp.width_min_pt);
+        width = lp.width_from_light ? 0.5 * (width + by_depth) : by_depth;
+      }
+      n.width_pt = width;
+      n.shade = lp.shade_from_light ? lp.shade_min + darkness * (lp.shade_max - lp.shade_min) : lp.shade;
+      s.nodes.push_back(n);
+    }
+    layer.strokes.push_back(std::move(s));
+  }
+  return layer;
+}
+
+Image<float> draw_chains(const std::vector<EdgeChain>& chains, int width, int height) {
+  Image<float> img(width, height, 0.0f);
+  const auto plot = [&](const Eigen::Vector2d& p) {
+    const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
+    if (img.contains(x, y)) img(x, y) = 1.0f;
+  };
+  for (const EdgeChain& c : chains) {
+    const std::size_t n = c.points.size();
+    for (std::size_t i = 0; i + 1 < n + (c.closed ? 1 : 0); ++i) {
+      const Eigen::Vector2d a = c.points[i], b = c.points[(i + 1) % n];
+      const int steps = std::max(1, static_cast<int>(std::ceil(2 * (b - a).norm())));
+      for (int k = 0; k <= steps; ++k) plot(a + (b - a) * (static_cast<double>(k) / steps));
+    }
+    if (n == 1) plot(c.points[0]);
+  }
+  return img;
+}
+
+}  // namespace siv

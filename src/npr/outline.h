@@ -1,0 +1,75 @@
+// Outlines (thesis 6.5): the edges of the depth buffer (C0 discontinuities) and of the normal buffer (C1),
+// found once for the whole image by sub-pixel Canny, plus the exact silhouette of every label region; edges
+// that duplicate a more dominant one are removed (Hausdorff, 6.5.2), each remaining piece is given to the
+// label in front of it, fitted with cubic Béziers (6.5.3) and drawn in the label's line style (6.5.4):
+// constant, or width and/or shade following the light map, or width following depth.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "camera/camera.h"
+#include "drawing/drawing.h"
+#include "gbuffer/gbuffers.h"
+#include "lines/bezier_fit.h"
+#include "lines/canny.h"
+#include "lines/edge_chain.h"
+#include "light/light_map.h"
+
+namespace siv {
+
+enum class EdgeDominance { Depth, Normal };  // which of two duplicate edges is kept
+
+struct OutlineGlobalParams {  // for the whole image (edge detection runs once over all labels)
+  bool silhouettes = true;    // the exact outline of each label region (from the coverage field)
+  bool depth_edges = true;
+  bool normal_edges = true;
+  CannyParams depth{1.0, 2.0, 0.8, 4, 2.5};    // on depth in px (depth mm / mm per px): slope units
+  CannyParams normal{1.0, 0.25, 0.1, 4, 2.5};  // on unit normals: change per px
+  double depth_jump_px = 3;         // a depth edge point is kept only where neighbouring pixels' depths differ by
+                                    // more than their surfaces' slopes explain plus this many px: real occlusions,
+                                    // not the steep slope of a surface turning away; 0 = keep all; 0..1000
+  double hausdorff_px = 2.0;        // an edge within this of a more dominant one is a duplicate; 0..20
+  EdgeDominance dominance = EdgeDominance::Depth;  // silhouettes always dominate both
+  BezierFitParams fit{0.5, 50, 4};  // tolerance in G-buffer px
+  double min_length_px = 4;         // shorter pieces are dropped; >= 0
+  friend bool operator==(const OutlineGlobalParams& a, const OutlineGlobalParams& b);
+};
+
+struct OutlineLabelParams {  // per interest label
+  double width_pt = 0.6;                     // constant width, pt; > 0
+  bool width_from_light = false;             // darker light -> wider, mapped into [width_min_pt, width_max_pt]
+  bool width_from_depth = false;             // nearer -> wider (atmospheric perspective), same range
+  double width_min_pt = 0.3, width_max_pt = 1.4;
+  double shade = 1.0;                        // constant ink 0..1
+  bool shade_from_light = false;             // darker light -> more ink, mapped into [shade_min, shade_max]
+  double shade_min = 0.35, shade_max = 1.0;
+  friend bool operator==(const OutlineLabelParams&, const OutlineLabelParams&) = default;
+};
+
+// Throw InputError naming `file` and the field (where + ".hausdorff_px").
+void check_outline_params(const OutlineGlobalParams& p, const std::filesystem::path& file = {}, const std::string& where = "outline");
+void check_outline_params(const OutlineLabelParams& p, const std::filesystem::path& file = {}, const std::string& where = "outline");
+
+// The edges of one image, for all labels, and the images they came from (for --dump-buffers).
+struct OutlineEdges {
+  std::vector<EdgeChain> silhouettes;  // closed region outlines, one set per label (see silhouette_label)
+  std::vector<std::uint8_t> silhouette_label;
+  std::vector<EdgeChain> depth, normal;  // after de-duplication
+  std::vector<EdgeChain> depth_raw, normal_raw;  // as Canny found them
+  Image<float> depth_gradient, normal_gradient;  // the magnitudes Canny thresholded
+};
+
+OutlineEdges detect_outline_edges(const GBuffers& gbuffers, const Camera& camera, const OutlineGlobalParams& params);
+
+// The label's outline strokes as a layer named `name`: its silhouettes and the depth and normal edge pieces
+// whose front side belongs to it, fitted and styled. No strokes: an empty layer.
+Layer outline_layer(const OutlineEdges& edges, const GBuffers& gbuffers, const LightMap& light, std::uint8_t label,
+                    const OutlineLabelParams& label_params, const OutlineGlobalParams& global, std::string name);
+
+// An image of chains for --dump-buffers: ink 1 along each chain (1 px wide lines), 0 elsewhere.
+Image<float> draw_chains(const std::vector<EdgeChain>& chains, int width, int height);
+
+}  // namespace siv
