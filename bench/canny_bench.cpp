@@ -5,12 +5,14 @@
 // Run: build/bench/siv_canny_bench [--benchmark_filter=depth]
 #include <benchmark/benchmark.h>
 
+#include "bench_timing.h"
+
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
+#include <utility>
 
 #include "lines/canny.h"
 
@@ -74,23 +76,12 @@ const siv::Image<Vector3f>& normal_image(int size) {
   return cache.emplace(size, std::move(image)).first->second;
 }
 
-std::map<std::string, double>& seconds() {
-  static std::map<std::string, double> s;
-  return s;
-}
+using siv::bench::seconds;
 
-// Runs `f` once per iteration, keeping the mean wall time under `key`.
+// siv::bench::timed, also counting the pixels processed (state.range(0) is the image size).
 template <class F>
 void timed(benchmark::State& state, const std::string& key, F&& f) {
-  double total = 0;
-  std::int64_t n = 0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++n;
-  }
-  seconds()[key] = total / static_cast<double>(n);
+  siv::bench::timed(state, key, std::forward<F>(f));
   state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(0));
 }
 
@@ -165,10 +156,7 @@ BENCHMARK_CAPTURE(BM_opencv_canny, blur_canny, true)->Arg(512)->Arg(1024)->Arg(2
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
+  if (!siv::bench::run_benchmarks(argc, argv)) return 1;
   std::printf("\n%-20s %10s %10s %10s   %s\n", "", "512^2", "1024^2", "2048^2", "ms");
   for (const char* stage : {"siv/depth", "siv/normal", "opencv/depth", "opencv_blur/depth"}) {
     std::printf("%-20s", stage);

@@ -3,6 +3,8 @@
 // Run: build/bench/siv_drawing_bench [--benchmark_filter=pdf]
 #include <benchmark/benchmark.h>
 
+#include "bench_timing.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -94,10 +96,7 @@ void register_all() {
 
 int main(int argc, char** argv) {
   register_all();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
+  if (!siv::bench::run_benchmarks(argc, argv)) return 1;
   std::printf("\n10 000 Bezier strokes (3 segments each): varying width / constant width\n");
   std::printf("%-5s %12s %12s %8s %14s %14s %8s\n", "fmt", "varying ms", "constant ms", "time x", "varying bytes",
               "constant bytes", "size x");

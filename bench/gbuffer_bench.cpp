@@ -6,7 +6,8 @@
 // shared and noisy: compare only numbers from one run). Run: build/bench/siv_gbuffer_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include "bench_timing.h"
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -45,10 +46,8 @@ siv::Camera anterior(int size) {
                         siv::Projection::Orthographic, size, size);
 }
 
-std::map<std::string, double>& seconds() {
-  static std::map<std::string, double> s;
-  return s;
-}
+using siv::bench::seconds;
+using siv::bench::timed;
 
 std::string key(siv::SurfaceMode mode, int size, bool skip) {
   return std::string(siv::surface_mode_name(mode)) + "/" + std::to_string(size) + (skip ? "/skip" : "/brute");
@@ -60,17 +59,10 @@ void bench_cast(benchmark::State& state, siv::SurfaceMode mode, int size, bool s
   siv::RaycastParams p;
   p.surface = mode;
   p.skip_empty_space = skip;
-  double total = 0;
-  std::int64_t n = 0, hits = 0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const siv::GBuffers g = siv::raycast(s.volume, s.segmentation, cam, p);
-    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++n;
-    hits = 0;
-    for (std::uint8_t l : g.label.pixels()) hits += l != 0;
-  }
-  seconds()[key(mode, size, skip)] = total / static_cast<double>(n);
+  siv::GBuffers g;
+  timed(state, key(mode, size, skip), [&] { g = siv::raycast(s.volume, s.segmentation, cam, p); });
+  std::int64_t hits = 0;
+  for (std::uint8_t l : g.label.pixels()) hits += l != 0;
   state.counters["hit_fraction"] = static_cast<double>(hits) / (static_cast<double>(size) * size);
   state.SetItemsProcessed(state.iterations() * size * size);
 }
@@ -94,10 +86,7 @@ void register_all() {
 
 int main(int argc, char** argv) {
   register_all();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
+  if (!siv::bench::run_benchmarks(argc, argv)) return 1;
   const auto& s = seconds();
   const auto get = [&](const std::string& k) {
     const auto it = s.find(k);

@@ -5,8 +5,9 @@
 // Run: build/bench/siv_hausdorff_bench [--benchmark_filter=hausdorff]
 #include <benchmark/benchmark.h>
 
+#include "bench_timing.h"
+
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -20,24 +21,8 @@ namespace {
 
 using V2 = Eigen::Vector2d;
 
-std::map<std::string, double>& seconds() {
-  static std::map<std::string, double> s;
-  return s;
-}
-
-// Runs `f` once per iteration, keeping the mean wall time under `key`.
-template <class F>
-void timed(benchmark::State& state, const std::string& key, F&& f) {
-  double total = 0;
-  std::int64_t n = 0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++n;
-  }
-  seconds()[key] = total / static_cast<double>(n);
-}
+using siv::bench::seconds;
+using siv::bench::timed;
 
 // An edge-like chain: unit steps with a slowly turning heading, turned back at the image border.
 siv::EdgeChain wander(siv::Pcg32& rng, V2 p, int n, double size) {
@@ -175,10 +160,7 @@ void register_all() {
 
 int main(int argc, char** argv) {
   register_all();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
+  if (!siv::bench::run_benchmarks(argc, argv)) return 1;
   const auto& s = seconds();
   std::printf("\n");
   for (int n : kSizes) {

@@ -4,7 +4,8 @@
 // Run: build/bench/siv_light_bench [--benchmark_filter=blur]
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include "bench_timing.h"
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -76,24 +77,8 @@ siv::GBuffers ball(int size) {
   return g;
 }
 
-std::map<std::string, double>& seconds() {
-  static std::map<std::string, double> s;
-  return s;
-}
-
-// Runs `f` once per iteration, keeping the mean wall time under `key`.
-template <class F>
-void timed(benchmark::State& state, const std::string& key, F&& f) {
-  double total = 0;
-  std::int64_t n = 0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++n;
-  }
-  seconds()[key] = total / static_cast<double>(n);
-}
+using siv::bench::seconds;
+using siv::bench::timed;
 
 std::string gradient_key(siv::GradientMethod method, bool is_coherent) {
   return std::string("gradient_at/") + std::string(siv::gradient_method_name(method)) +
@@ -162,10 +147,7 @@ void register_all() {
 
 int main(int argc, char** argv) {
   register_all();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
+  if (!siv::bench::run_benchmarks(argc, argv)) return 1;
   const auto& s = seconds();
   std::printf("\n");
   for (bool is_coherent : {false, true}) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <variant>
 
 #include "npr/shading.h"
 
@@ -95,7 +96,11 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
       const auto l8 = static_cast<std::uint8_t>(label);
       Layer layer = shading_layer(out.gbuffers, out.light, l8, *ls.shading, style.shading, name);
       if (layer.raster) {  // labels with no pixel in view get no layer and no image
-        out.techniques.push_back({name, shading_image(out.gbuffers, out.light, l8, *ls.shading, style.shading)});
+        // The technique's own image is the layer's raster (one raster pixel per G-buffer pixel).
+        const auto& ink = std::get<std::vector<float>>(layer.raster->shade);
+        Image<float> image(layer.raster->width, layer.raster->height);
+        std::copy(ink.begin(), ink.end(), image.pixels().begin());
+        out.techniques.push_back({name, std::move(image)});
         out.drawing.layers.push_back(std::move(layer));
       }
     }

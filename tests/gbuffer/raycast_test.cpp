@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "phantom/phantoms.h"
+#include "support/test_volumes.h"
 
 using namespace siv;
 
@@ -229,16 +230,7 @@ TEST_CASE("Segments whose label is not drawn let the rays through", "[raycast]")
   PhantomParams params;
   params.size = {64, 40, 40};
   Volume volume = make_phantom(shape, params);
-  Segmentation seg = make_segmentation(volume);
-  const std::uint16_t a = add_segment(seg, "a", std::nullopt, 1), b = add_segment(seg, "b", std::nullopt, 2);
-  const Eigen::Affine3d world_from_voxel_ = volume.world_from_voxel();
-  for (std::int64_t z = 0; z < 40; ++z)
-    for (std::int64_t y = 0; y < 40; ++y)
-      for (std::int64_t x = 0; x < 64; ++x) {
-        const Eigen::Vector3d p = world_from_voxel_ * Eigen::Vector3d(double(x), double(y), double(z));
-        if (is_inside(sphere_a(shape), p)) seg.labels(x, y, z) = a;
-        else if (is_inside(sphere_b(shape), p)) seg.labels(x, y, z) = b;
-      }
+  const Segmentation seg = test::segment_touching_spheres(volume, shape, "a", 1, "b", 2);
   // Looking along +x (from the right): ball a is in front, ball b behind it.
   Camera cam = frame_box({-25, -15, -15}, {25, 15, 15}, view_rotation(ViewPreset::Right), Projection::Orthographic, 100, 100);
   RaycastParams both, only_b;

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "phantom/phantoms.h"
+#include "support/test_volumes.h"
 
 using namespace siv;
 
@@ -18,16 +19,7 @@ std::pair<Volume, Segmentation> two_balls() {
   params.size = {64, 40, 40};
   params.edge_width_voxels = 1;
   Volume volume = make_phantom(shape, params);
-  Segmentation seg = make_segmentation(volume);
-  const std::uint16_t a = add_segment(seg, "left ball", std::nullopt, 1), b = add_segment(seg, "right ball", std::nullopt, 2);
-  const Eigen::Affine3d world_from_voxel_ = volume.world_from_voxel();
-  for (std::int64_t z = 0; z < 40; ++z)
-    for (std::int64_t y = 0; y < 40; ++y)
-      for (std::int64_t x = 0; x < 64; ++x) {
-        const Eigen::Vector3d p = world_from_voxel_ * Eigen::Vector3d(double(x), double(y), double(z));
-        if (is_inside(sphere_a(shape), p)) seg.labels(x, y, z) = a;
-        else if (is_inside(sphere_b(shape), p)) seg.labels(x, y, z) = b;
-      }
+  Segmentation seg = test::segment_touching_spheres(volume, shape, "left ball", 1, "right ball", 2);
   return {std::move(volume), std::move(seg)};
 }
 

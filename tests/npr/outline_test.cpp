@@ -7,6 +7,7 @@
 
 #include "gbuffer/raycast.h"
 #include "phantom/phantoms.h"
+#include "support/test_volumes.h"
 
 using namespace siv;
 
@@ -27,16 +28,7 @@ Scene two_balls(int px) {
   params.size = {60, 60, 30};
   params.edge_width_voxels = 1;
   Scene s{make_phantom(shape, params), {}, {}, {}, {}};
-  s.seg = make_segmentation(s.volume);
-  const std::uint16_t a = add_segment(s.seg, "a", std::nullopt, 1), b = add_segment(s.seg, "b", std::nullopt, 2);
-  const Eigen::Affine3d world_from_voxel_ = s.volume.world_from_voxel();
-  for (std::int64_t z = 0; z < 30; ++z)
-    for (std::int64_t y = 0; y < 60; ++y)
-      for (std::int64_t x = 0; x < 60; ++x) {
-        const Eigen::Vector3d p = world_from_voxel_ * Eigen::Vector3d(double(x), double(y), double(z));
-        if (is_inside(sphere_a(shape), p)) s.seg.labels(x, y, z) = a;
-        else if (is_inside(sphere_b(shape), p)) s.seg.labels(x, y, z) = b;
-      }
+  s.seg = test::segment_touching_spheres(s.volume, shape, "a", 1, "b", 2);
   s.camera = frame_box({-22, -22, -12}, {22, 22, 12}, view_rotation(ViewPreset::Right), Projection::Orthographic, px, px);
   s.g = raycast(s.volume, s.seg, s.camera);
   s.light = compute_light_map(s.g, s.camera, LightParams{});

@@ -16,18 +16,7 @@ using siv::Image;
 using siv::LightMap;
 using Vec2 = Eigen::Vector2d;
 
-GBuffers empty_buffers(int w, int h) {
-  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
-  GBuffers g;
-  g.depth_mm = Image<float>(w, h, inf);
-  g.normal = Image<Eigen::Vector3f>(w, h, Eigen::Vector3f::Zero());
-  g.world_mm = Image<Eigen::Vector3f>(w, h, Eigen::Vector3f::Constant(nan));
-  g.label = Image<std::uint8_t>(w, h, 0);
-  g.segment = Image<std::uint16_t>(w, h, 0);
-  g.value = Image<float>(w, h, nan);
-  g.coverage = Image<float>(w, h, 0.0f);
-  return g;
-}
+GBuffers empty_buffers(int w, int h) { return siv::make_empty_gbuffers(w, h); }
 
 // A smooth disc of `label` (coverage 0.5 on the circle, linear over 3 px).
 void paint_disc(GBuffers& g, Vec2 c, double r, std::uint8_t label) {

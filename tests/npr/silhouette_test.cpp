@@ -20,19 +20,7 @@ using siv::GBuffers;
 using siv::Image;
 using Vec2 = Eigen::Vector2d;
 
-// Buffers of every pixel "no hit", built from Image constructors alone.
-GBuffers empty_buffers(int w, int h) {
-  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
-  GBuffers g;
-  g.depth_mm = Image<float>(w, h, inf);
-  g.normal = Image<Eigen::Vector3f>(w, h, Eigen::Vector3f::Zero());
-  g.world_mm = Image<Eigen::Vector3f>(w, h, Eigen::Vector3f::Constant(nan));
-  g.label = Image<std::uint8_t>(w, h, 0);
-  g.segment = Image<std::uint16_t>(w, h, 0);
-  g.value = Image<float>(w, h, nan);
-  g.coverage = Image<float>(w, h, 0.0f);
-  return g;
-}
+GBuffers empty_buffers(int w, int h) { return siv::make_empty_gbuffers(w, h); }
 
 // The smooth coverage of a disc of radius r (px) about c: 0.5 on the circle, falling linearly over 2 band px.
 double disc_coverage(Vec2 p, Vec2 c, double r, double band) {

@@ -36,4 +36,20 @@ Volume make_test_volume(ScalarType type, Size3 size) {
   return v;
 }
 
+Segmentation segment_touching_spheres(const Volume& volume, const TouchingSpheres& shape, const std::string& name_a,
+                                      int label_a, const std::string& name_b, int label_b) {
+  Segmentation seg = make_segmentation(volume);
+  const std::uint16_t a = add_segment(seg, name_a, std::nullopt, label_a), b = add_segment(seg, name_b, std::nullopt, label_b);
+  const Eigen::Affine3d world_from_voxel = volume.world_from_voxel();
+  const Size3 n = volume.size();
+  for (std::int64_t z = 0; z < n.z; ++z)
+    for (std::int64_t y = 0; y < n.y; ++y)
+      for (std::int64_t x = 0; x < n.x; ++x) {
+        const Eigen::Vector3d p = world_from_voxel * Eigen::Vector3d(double(x), double(y), double(z));
+        if (is_inside(sphere_a(shape), p)) seg.labels(x, y, z) = a;
+        else if (is_inside(sphere_b(shape), p)) seg.labels(x, y, z) = b;
+      }
+  return seg;
+}
+
 }  // namespace siv::test

@@ -1,6 +1,10 @@
 // Small volumes with distinctive values and non-trivial geometry for I/O round-trip tests.
 #pragma once
 
+#include <string>
+
+#include "phantom/phantoms.h"
+#include "segment/segmentation.h"
 #include "volume/volume.h"
 
 namespace siv::test {
@@ -9,5 +13,10 @@ namespace siv::test {
 // range (and, for floats, hold a NaN, an infinity and a denormal), with anisotropic spacing, a rotated
 // direction and a non-zero origin.
 Volume make_test_volume(ScalarType type, Size3 size = {5, 4, 3});
+
+// A segmentation of `volume` with two segments: `name_a` (interest label `label_a`) holds the voxels whose
+// centres lie inside ball a of `shape`, `name_b` (`label_b`) those inside ball b.
+Segmentation segment_touching_spheres(const Volume& volume, const TouchingSpheres& shape, const std::string& name_a,
+                                      int label_a, const std::string& name_b, int label_b);
 
 }  // namespace siv::test
