@@ -44,6 +44,7 @@ add_library(siv_core STATIC
   lines/canny.cpp
   lines/hausdorff.cpp
   lines/bezier_fit.cpp
+  lines/waviness.cpp
 )
 target_include_directories(siv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(siv_core

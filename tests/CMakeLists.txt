@@ -33,6 +33,7 @@ add_executable(siv_tests
   lines/canny_test.cpp
   lines/hausdorff_test.cpp
   lines/bezier_fit_test.cpp
+  lines/waviness_test.cpp
   support/test_paths.cpp
   support/test_volumes.cpp
 )

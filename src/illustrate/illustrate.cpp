@@ -117,7 +117,7 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
       const LabelStyle ls = style.label_style(label);
       if (!ls.outline) continue;
       Layer layer = outline_layer(out.edges, out.gbuffers, out.light, static_cast<std::uint8_t>(label), *ls.outline,
-                                  style.outline, layer_name(style, segmentation, label, "outline"));
+                                  style.outline, page_mm_per_px, style.seed, layer_name(style, segmentation, label, "outline"));
       if (!layer.strokes.empty()) out.drawing.layers.push_back(std::move(layer));
     }
     report("outlines", 1);

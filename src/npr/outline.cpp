@@ -7,7 +7,9 @@
 #include <limits>
 
 #include "core/checks.h"
+#include "core/rng.h"
 #include "lines/hausdorff.h"
+#include "lines/waviness.h"
 #include "npr/silhouette.h"
 
 namespace siv {
@@ -29,38 +31,80 @@ Eigen::Vector2i front_pixel(const GBuffers& g, const Eigen::Vector2d& p) {
   return best;
 }
 
-// Whether the depth step at image point p is an occlusion: some 4-neighbour pair among the 3 x 3 pixels
-// around it differs in depth (px) by more than the larger of their surfaces' slopes (from the camera-space
-// normals) plus `jump_px`, or one of them is background.
-bool is_occlusion(const GBuffers& g, const Image<float>& depth_px, const Eigen::Matrix3f& camera_from_world,
-                  const Eigen::Vector2d& p, double jump_px) {
-  const auto slope = [&](int x, int y) {
-    const Eigen::Vector3f n = camera_from_world * g.normal(x, y);
-    return std::hypot(n.x(), n.y()) / std::max(std::abs(n.z()), 0.05f);
-  };
-  const int cx = static_cast<int>(std::floor(p.x())), cy = static_cast<int>(std::floor(p.y()));
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx) {
-      const int x = cx + dx, y = cy + dy;
-      if (!g.label.contains(x, y)) continue;
-      for (const auto& [ox, oy] : {std::pair{1, 0}, std::pair{0, 1}}) {
-        const int x2 = x + ox, y2 = y + oy;
-        if (!g.label.contains(x2, y2)) continue;
-        const bool hit1 = g.is_hit(x, y), hit2 = g.is_hit(x2, y2);
-        if (hit1 != hit2) return true;
-        if (!hit1) continue;
-        const double step = std::abs(depth_px(x, y) - depth_px(x2, y2));
-        if (step > std::max(slope(x, y), slope(x2, y2)) + jump_px) return true;
-      }
+// Whether the depth edge through image point p, running along unit `tangent`, is an occlusion. On each side
+// the depth is extrapolated linearly to the edge from the pixels 1.5 and 3 px away across it (a smooth surface,
+// however steep, extrapolates to itself); the gap between the two, times the cosine between the far side's
+// normal (3 px out) and the view direction, is how far the occluded surface lies behind the occluder along its
+// own normal. It must exceed `jump_mm`. So the bumps of a surface seen at its horizon (the top of a skull seen
+// from the front), whose gaps are large along the ray but whose height over the surface behind is small, are
+// not occlusions, while an orbit's rim over the orbit is. Background or the image border on a side is an
+// occlusion (the silhouette).
+bool is_occlusion(const GBuffers& g, const Eigen::Matrix3f& camera_from_world, const Eigen::Vector2d& p,
+                  const Eigen::Vector2d& tangent, double jump_mm) {
+  const Eigen::Vector2d across(-tangent.y(), tangent.x());
+  double side_depth[2] = {0, 0}, facing[2] = {0, 0};
+  for (int side = 0; side < 2; ++side) {
+    const double sign = side == 0 ? -1.0 : 1.0;
+    double d[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Vector2d q = p + across * (sign * (k == 0 ? 1.5 : 3.0));
+      const int x = static_cast<int>(std::floor(q.x())), y = static_cast<int>(std::floor(q.y()));
+      if (!g.label.contains(x, y) || !g.is_hit(x, y)) return true;
+      d[k] = g.depth_mm(x, y);
+      if (k == 1) facing[side] = std::abs((camera_from_world * g.normal(x, y)).z());
     }
-  return false;
+    side_depth[side] = 2 * d[0] - d[1];
+  }
+  const int far = side_depth[0] > side_depth[1] ? 0 : 1;
+  return std::abs(side_depth[0] - side_depth[1]) * facing[far] > jump_mm;
+}
+
+// The unit tangent of a chain at point k (central difference; one-sided at open ends).
+Eigen::Vector2d chain_tangent(const EdgeChain& c, std::size_t k) {
+  const std::size_t n = c.points.size();
+  if (n < 2) return {1, 0};
+  const std::size_t a = k > 0 ? k - 1 : (c.closed ? n - 1 : 0);
+  const std::size_t b = k + 1 < n ? k + 1 : (c.closed ? 0 : n - 1);
+  const Eigen::Vector2d t = c.points[b] - c.points[a];
+  const double len = t.norm();
+  return len > 0 ? Eigen::Vector2d(t / len) : Eigen::Vector2d(1, 0);
+}
+
+// Each point's flag replaced by the majority of the flags of the points within `radius_px` of it along the
+// chain (arc length; around the closing segment of a closed chain). Ties keep the point.
+std::vector<char> majority_along(const EdgeChain& c, const std::vector<char>& flags, double radius_px) {
+  const std::size_t n = c.points.size();
+  if (n == 0) return {};
+  // Arc length at each point, and for a closed chain the points repeated once before and after (shifted by
+  // the total length) so one sliding window serves every point.
+  std::vector<double> s(n, 0.0);
+  for (std::size_t k = 1; k < n; ++k) s[k] = s[k - 1] + (c.points[k] - c.points[k - 1]).norm();
+  const double total = s[n - 1] + (c.closed ? (c.points[0] - c.points[n - 1]).norm() : 0.0);
+  const std::size_t copies = c.closed ? 3 : 1, first = c.closed ? n : 0;
+  std::vector<double> at(copies * n);
+  std::vector<int> vote(copies * n);
+  for (std::size_t r = 0; r < copies; ++r)
+    for (std::size_t k = 0; k < n; ++k) {
+      at[r * n + k] = s[k] + (static_cast<double>(r) - (c.closed ? 1.0 : 0.0)) * total;
+      vote[r * n + k] = flags[k] ? 1 : -1;
+    }
+  std::vector<char> out(n);
+  std::size_t lo = 0, hi = 0;
+  int sum = 0;  // votes of the points in [lo, hi)
+  for (std::size_t k = first; k < first + n; ++k) {
+    while (hi < at.size() && at[hi] <= at[k] + radius_px) sum += vote[hi++];
+    while (at[lo] < at[k] - radius_px) sum -= vote[lo++];
+    out[k - first] = sum >= 0;
+  }
+  return out;
 }
 
 // Keeps the runs of a chain's points that pass `keep`.
-std::vector<EdgeChain> filter_points(const std::vector<EdgeChain>& chains, double min_length_px,
-                                     const std::function<bool(const Eigen::Vector2d&)>& keep) {
+std::vector<EdgeChain> filter_chain_points(const std::vector<EdgeChain>& chains, double min_length_px,
+                                           const std::function<bool(std::size_t chain, std::size_t point)>& keep) {
   std::vector<EdgeChain> out;
-  for (const EdgeChain& c : chains) {
+  for (std::size_t i = 0; i < chains.size(); ++i) {
+    const EdgeChain& c = chains[i];
     EdgeChain run;
     const auto flush = [&] {
       if (run.points.size() >= 2 && chain_length(run) >= min_length_px) out.push_back(run);
@@ -68,7 +112,7 @@ std::vector<EdgeChain> filter_points(const std::vector<EdgeChain>& chains, doubl
     };
     bool all = true;
     for (std::size_t k = 0; k < c.points.size(); ++k) {
-      if (keep(c.points[k])) {
+      if (keep(i, k)) {
         run.points.push_back(c.points[k]);
         run.strength.push_back(c.strength[k]);
       } else {
@@ -96,7 +140,7 @@ bool operator==(const OutlineGlobalParams& a, const OutlineGlobalParams& b) {
            x.junction_gap_px == y.junction_gap_px;
   };
   return a.silhouettes == b.silhouettes && a.depth_edges == b.depth_edges && a.normal_edges == b.normal_edges &&
-         canny_eq(a.depth, b.depth) && canny_eq(a.normal, b.normal) && a.depth_jump_px == b.depth_jump_px &&
+         canny_eq(a.depth, b.depth) && canny_eq(a.normal, b.normal) && a.depth_jump_percent == b.depth_jump_percent &&
          a.hausdorff_px == b.hausdorff_px &&
          a.dominance == b.dominance && a.fit.tolerance_px == b.fit.tolerance_px &&
          a.fit.corner_angle_deg == b.fit.corner_angle_deg && a.fit.max_iterations == b.fit.max_iterations &&
@@ -106,7 +150,7 @@ bool operator==(const OutlineGlobalParams& a, const OutlineGlobalParams& b) {
 void check_outline_params(const OutlineGlobalParams& p, const std::filesystem::path& file, const std::string& where) {
   check_canny_params(p.depth, file, where + ".depth");
   check_canny_params(p.normal, file, where + ".normal");
-  require_in(p.depth_jump_px, 0, 1000, file, where + ".depth_jump_px");
+  require_in(p.depth_jump_percent, 0, 100, file, where + ".depth_jump_percent");
   require_in(p.hausdorff_px, 0, 20, file, where + ".hausdorff_px");
   require_above(p.fit.tolerance_px, 0, 20, file, where + ".fit_tolerance_px");
   require_in(p.fit.corner_angle_deg, 0, 180, file, where + ".corner_angle_deg");
@@ -124,6 +168,8 @@ void check_outline_params(const OutlineLabelParams& p, const std::filesystem::pa
   require_in(p.shade_min, 0, 1, file, where + ".shade_min");
   require_in(p.shade_max, 0, 1, file, where + ".shade_max");
   if (p.shade_min > p.shade_max) throw InputError(file, where + ".shade_min", "must not exceed shade_max");
+  require_in(p.wave_amplitude_mm, 0, 5, file, where + ".wave_amplitude_mm");
+  require_in(p.wave_length_mm, 0.5, 500, file, where + ".wave_length_mm");
 }
 
 OutlineEdges detect_outline_edges(const GBuffers& g, const Camera& camera, const OutlineGlobalParams& params) {
@@ -161,11 +207,21 @@ OutlineEdges detect_outline_edges(const GBuffers& g, const Camera& camera, const
 
   if (params.depth_edges) {
     e.depth_raw = canny_chains(depth, params.depth);
-    if (params.depth_jump_px > 0) {
+    if (params.depth_jump_percent > 0) {
+      // The test flickers along a contour where it is near its thresholds; deciding by the majority of the
+      // points within 4 px along the chain keeps contours whole instead of dashed.
       const Eigen::Matrix3f camera_from_world = camera.world_from_camera.toRotationMatrix().transpose().cast<float>();
-      e.depth_raw = filter_points(e.depth_raw, params.min_length_px, [&](const Eigen::Vector2d& p) {
-        return is_occlusion(g, depth, camera_from_world, p, params.depth_jump_px);
-      });
+      const double jump_mm = params.depth_jump_percent / 100.0 * mm_px * w;
+      std::vector<std::vector<char>> occlusion(e.depth_raw.size());
+      for (std::size_t i = 0; i < e.depth_raw.size(); ++i) {
+        const EdgeChain& c = e.depth_raw[i];
+        std::vector<char> raw(c.points.size());
+        for (std::size_t k = 0; k < c.points.size(); ++k)
+          raw[k] = is_occlusion(g, camera_from_world, c.points[k], chain_tangent(c, k), jump_mm);
+        occlusion[i] = majority_along(c, raw, 4.0);
+      }
+      e.depth_raw = filter_chain_points(e.depth_raw, params.min_length_px,
+                                        [&](std::size_t i, std::size_t k) { return occlusion[i][k] != 0; });
     }
     e.depth_gradient = canny_gradient_magnitude(depth, params.depth.sigma_px);
   }
@@ -187,8 +243,13 @@ OutlineEdges detect_outline_edges(const GBuffers& g, const Camera& camera, const
 }
 
 Layer outline_layer(const OutlineEdges& edges, const GBuffers& g, const LightMap& light, std::uint8_t label,
-                    const OutlineLabelParams& lp, const OutlineGlobalParams& global, std::string name) {
+                    const OutlineLabelParams& lp, const OutlineGlobalParams& global, double page_mm_per_px,
+                    std::uint64_t seed, std::string name) {
   check_outline_params(lp);
+  if (!(page_mm_per_px > 0) || !std::isfinite(page_mm_per_px))
+    throw InputError({}, "page_mm_per_px", "must be positive and finite");
+  Pcg32 wave_rng = derive_stream(seed, kOutlineWaveStage, label);
+  const WaveParams wave{lp.wave_amplitude_mm / page_mm_per_px, lp.wave_length_mm / page_mm_per_px};
   Layer layer;
   layer.name = std::move(name);
 
@@ -224,7 +285,7 @@ Layer outline_layer(const OutlineEdges& edges, const GBuffers& g, const LightMap
       if (g.label(x, y) == label) near = std::min(near, g.depth_mm(x, y)), far = std::max(far, g.depth_mm(x, y));
 
   for (const EdgeChain& piece : pieces) {
-    const BezierChain fit = fit_bezier_chain(piece.points, piece.closed, global.fit);
+    const BezierChain fit = make_wavy(fit_bezier_chain(piece.points, piece.closed, global.fit), wave, wave_rng);
     if (fit.nodes.size() < 2) continue;
     Stroke s;
     s.kind = CurveKind::Bezier;

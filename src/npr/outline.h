@@ -28,9 +28,12 @@ struct OutlineGlobalParams {  // for the whole image (edge detection runs once o
   bool normal_edges = true;
   CannyParams depth{1.0, 2.0, 0.8, 4, 2.5};    // on depth in px (depth mm / mm per px): slope units
   CannyParams normal{1.0, 0.25, 0.1, 4, 2.5};  // on unit normals: change per px
-  double depth_jump_px = 3;         // a depth edge point is kept only where neighbouring pixels' depths differ by
-                                    // more than their surfaces' slopes explain plus this many px: real occlusions,
-                                    // not the steep slope of a surface turning away; 0 = keep all; 0..1000
+  // A depth edge point is an occlusion (and kept) only where the surface behind it lies deeper than this
+  // behind the one in front, measured along the hidden surface's own normal, in percent of the view's width in
+  // mm (the same at every G-buffer size and object size): real occlusions, not the steep slope of a surface
+  // turning away nor the bumps of a surface at its horizon (see is_occlusion in outline.cpp); 0 = keep every
+  // depth edge; 0..100.
+  double depth_jump_percent = 0.75;
   double hausdorff_px = 2.0;        // an edge within this of a more dominant one is a duplicate; 0..20
   EdgeDominance dominance = EdgeDominance::Depth;  // silhouettes always dominate both
   BezierFitParams fit{0.5, 50, 4};  // tolerance in G-buffer px
@@ -46,6 +49,8 @@ struct OutlineLabelParams {  // per interest label
   double shade = 1.0;                        // constant ink 0..1
   bool shade_from_light = false;             // darker light -> more ink, mapped into [shade_min, shade_max]
   double shade_min = 0.35, shade_max = 1.0;
+  double wave_amplitude_mm = 0;              // hand-drawn waviness across the line, page mm; 0 = none; 0..5
+  double wave_length_mm = 8;                 // its wavelength along the line, page mm; 0.5..500
   friend bool operator==(const OutlineLabelParams&, const OutlineLabelParams&) = default;
 };
 
@@ -65,9 +70,12 @@ struct OutlineEdges {
 OutlineEdges detect_outline_edges(const GBuffers& gbuffers, const Camera& camera, const OutlineGlobalParams& params);
 
 // The label's outline strokes as a layer named `name`: its silhouettes and the depth and normal edge pieces
-// whose front side belongs to it, fitted and styled. No strokes: an empty layer.
+// whose front side belongs to it, fitted, made wavy (`page_mm_per_px` converts the waviness to px; the noise
+// comes from derive_stream(seed, kOutlineWaveStage, label)) and styled. No strokes: an empty layer.
+constexpr std::uint64_t kOutlineWaveStage = 0x6f75746c696e6577ULL;  // "outlinew"
 Layer outline_layer(const OutlineEdges& edges, const GBuffers& gbuffers, const LightMap& light, std::uint8_t label,
-                    const OutlineLabelParams& label_params, const OutlineGlobalParams& global, std::string name);
+                    const OutlineLabelParams& label_params, const OutlineGlobalParams& global, double page_mm_per_px,
+                    std::uint64_t seed, std::string name);
 
 // An image of chains for --dump-buffers: ink 1 along each chain (1 px wide lines), 0 elsewhere.
 Image<float> draw_chains(const std::vector<EdgeChain>& chains, int width, int height);

@@ -158,7 +158,7 @@ std::optional<OutlineLabelParams> read_outline_technique(const Reader& r, const 
   }
   if (!v.is_object()) r.fail(path, std::string("must be an object of parameters or false, found ") + Reader::type_name(v));
   r.only_keys(v, path, {"width_pt", "width_from_light", "width_from_depth", "width_min_pt", "width_max_pt", "shade",
-                        "shade_from_light", "shade_min", "shade_max"});
+                        "shade_from_light", "shade_min", "shade_max", "wave_amplitude_mm", "wave_length_mm"});
   OutlineLabelParams p;
   r.read_number(v, path, "width_pt", p.width_pt);
   r.read_number(v, path, "width_min_pt", p.width_min_pt);
@@ -166,6 +166,8 @@ std::optional<OutlineLabelParams> read_outline_technique(const Reader& r, const 
   r.read_number(v, path, "shade", p.shade);
   r.read_number(v, path, "shade_min", p.shade_min);
   r.read_number(v, path, "shade_max", p.shade_max);
+  r.read_number(v, path, "wave_amplitude_mm", p.wave_amplitude_mm);
+  r.read_number(v, path, "wave_length_mm", p.wave_length_mm);
   if (const json* b = Reader::optional(v, "width_from_light")) p.width_from_light = r.boolean(*b, path + ".width_from_light");
   if (const json* b = Reader::optional(v, "width_from_depth")) p.width_from_depth = r.boolean(*b, path + ".width_from_depth");
   if (const json* b = Reader::optional(v, "shade_from_light")) p.shade_from_light = r.boolean(*b, path + ".shade_from_light");
@@ -186,7 +188,7 @@ CannyParams read_canny(const Reader& r, const json& v, const std::string& path, 
 
 OutlineGlobalParams read_outline_global(const Reader& r, const json& v) {
   r.expect_object(v, "outline");
-  r.only_keys(v, "outline", {"silhouettes", "depth_edges", "normal_edges", "depth", "normal", "depth_jump_px", "hausdorff_px",
+  r.only_keys(v, "outline", {"silhouettes", "depth_edges", "normal_edges", "depth", "normal", "depth_jump_percent", "hausdorff_px",
                              "dominance", "fit_tolerance_px", "corner_angle_deg", "fit_iterations", "min_length_px"});
   OutlineGlobalParams p;
   if (const json* b = Reader::optional(v, "silhouettes")) p.silhouettes = r.boolean(*b, "outline.silhouettes");
@@ -194,7 +196,7 @@ OutlineGlobalParams read_outline_global(const Reader& r, const json& v) {
   if (const json* b = Reader::optional(v, "normal_edges")) p.normal_edges = r.boolean(*b, "outline.normal_edges");
   if (const json* c = Reader::optional(v, "depth")) p.depth = read_canny(r, *c, "outline.depth", p.depth);
   if (const json* c = Reader::optional(v, "normal")) p.normal = read_canny(r, *c, "outline.normal", p.normal);
-  r.read_number(v, "outline", "depth_jump_px", p.depth_jump_px);
+  r.read_number(v, "outline", "depth_jump_percent", p.depth_jump_percent);
   r.read_number(v, "outline", "hausdorff_px", p.hausdorff_px);
   if (const json* d = Reader::optional(v, "dominance"))
     p.dominance = r.name<EdgeDominance>(*d, "outline.dominance",
@@ -221,7 +223,8 @@ json canny_json(const CannyParams& c) {
 json outline_label_json(const OutlineLabelParams& p) {
   return {{"width_pt", p.width_pt},         {"width_from_light", p.width_from_light}, {"width_from_depth", p.width_from_depth},
           {"width_min_pt", p.width_min_pt}, {"width_max_pt", p.width_max_pt},         {"shade", p.shade},
-          {"shade_from_light", p.shade_from_light}, {"shade_min", p.shade_min},       {"shade_max", p.shade_max}};
+          {"shade_from_light", p.shade_from_light}, {"shade_min", p.shade_min},       {"shade_max", p.shade_max},
+          {"wave_amplitude_mm", p.wave_amplitude_mm}, {"wave_length_mm", p.wave_length_mm}};
 }
 
 std::string read_label_name(const Reader& r, const json& v, const std::string& path) {
@@ -328,7 +331,7 @@ Style parse_style(const nlohmann::json& root, const std::filesystem::path& file)
   const Reader r{{file}};
   if (!root.is_object())
     r.fail("", std::string("a style must be a JSON object, found ") + Reader::type_name(root));
-  r.only_keys(root, "", {"format", "version", "page", "background", "gbuffer", "light", "shading", "outline", "labels"});
+  r.only_keys(root, "", {"format", "version", "page", "background", "seed", "gbuffer", "light", "shading", "outline", "labels"});
 
   // Format and version
   const json* format = Reader::optional(root, "format");
@@ -361,6 +364,8 @@ Style parse_style(const nlohmann::json& root, const std::filesystem::path& file)
                                       return std::nullopt;
                                     },
                                     {"white", "black"});
+  if (const json* v = Reader::optional(root, "seed"))
+    s.seed = static_cast<std::uint64_t>(r.integer(*v, "seed", 0, (std::int64_t{1} << 53) - 1));
   if (const json* v = Reader::optional(root, "gbuffer")) s.gbuffer = read_gbuffer(r, *v);
   if (const json* v = Reader::optional(root, "light")) read_light(r, *v, s);
   if (const json* v = Reader::optional(root, "shading")) {
@@ -387,6 +392,7 @@ nlohmann::json style_to_json(const Style& s) {
                {"margin_mm", s.page.margin_mm},
                {"raster_dpi", s.page.raster_dpi}};
   j["background"] = s.background == Polarity::BlackOnWhite ? "white" : "black";
+  j["seed"] = s.seed;
   j["gbuffer"] = {{"size_px", s.gbuffer.size_px},
                   {"surface", std::string(surface_mode_name(s.gbuffer.surface))},
                   {"mask_sigma_voxels", s.gbuffer.mask_sigma_voxels},
@@ -405,7 +411,7 @@ nlohmann::json style_to_json(const Style& s) {
                   {"normal_edges", o.normal_edges},
                   {"depth", canny_json(o.depth)},
                   {"normal", canny_json(o.normal)},
-                  {"depth_jump_px", o.depth_jump_px},
+                  {"depth_jump_percent", o.depth_jump_percent},
                   {"hausdorff_px", o.hausdorff_px},
                   {"dominance", o.dominance == EdgeDominance::Depth ? "depth" : "normal"},
                   {"fit_tolerance_px", o.fit.tolerance_px},

@@ -64,7 +64,7 @@ TEST_CASE("Array3 at() throws outside the grid and names the voxel", "[array3]")
   CHECK_THROWS_WITH(a.at(0, -2, 9), Catch::Contains("(0, -2, 9)") && Catch::Contains("3 x 3 x 3"));
 }
 
-TEST_CASE("Array3 refuses negative sizes; Size3 prints itself", "[array3]") {
+TEST_CASE("Array3 refuses negative sizes, Size3 prints itself", "[array3]") {
   CHECK_THROWS_AS(siv::Array3<int>(siv::Size3{2, -1, 2}), siv::Error);
   CHECK(siv::to_string(siv::Size3{256, 256, 108}) == "256 x 256 x 108");
   CHECK(siv::Size3{2, 3, 4}.count() == 24);

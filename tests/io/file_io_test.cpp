@@ -115,7 +115,7 @@ TEST_CASE("write_files_atomic with one unwritable file leaves none of them", "[f
   }
 }
 
-TEST_CASE("read_file returns the bytes; read_text_file keeps them unchanged", "[file_io]") {
+TEST_CASE("read_file returns the bytes, read_text_file keeps them unchanged", "[file_io]") {
   const fs::path dir = siv::test::scratch_dir("file_io_read");
   const fs::path path = dir / "data.bin";
   Bytes data(200000);

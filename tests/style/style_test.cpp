@@ -566,7 +566,7 @@ TEST_CASE("The default preset parses and has the documented look", "[style]") {
   CHECK(s.page.height_mm == 120);
   CHECK(s.page.margin_mm == 5);
   CHECK(s.page.raster_dpi == 300);
-  CHECK(s.gbuffer.size_px == 1024);
+  CHECK(s.gbuffer.size_px == 2048);
   CHECK(s.gbuffer.surface == SurfaceMode::Isosurface);
   CHECK(s.gbuffer.normals == NormalSource::Volume);
   // Light from the upper left, in front: the illustrator's convention (the thesis's raking default (90, 0)
@@ -574,9 +574,16 @@ TEST_CASE("The default preset parses and has the documented look", "[style]") {
   CHECK(s.light.theta_deg == 60);
   CHECK(s.light.phi_deg == 35);
   CHECK(s.shading.shade_maximum == Approx(0.85).margin(0.05));
-  // Greyscale shading on every label.
+  // Greyscale shading and outlines whose width follows the light on every label.
   CHECK(s.drawn_labels(255).size() == 255);
-  for (int label = 1; label <= 255; ++label) CHECK(s.label_style(label).shading == ShadingLabelParams{0});
+  for (int label = 1; label <= 255; ++label) {
+    CHECK(s.label_style(label).shading == ShadingLabelParams{0});
+    REQUIRE(s.label_style(label).outline.has_value());
+    CHECK(s.label_style(label).outline->width_from_light);
+  }
+  CHECK(s.outline.silhouettes);
+  CHECK(s.outline.depth_edges);
+  CHECK(s.outline.normal_edges);
   CHECK(parse_style(style_to_json(s)) == s);
 }
 
