@@ -54,3 +54,7 @@ target_link_libraries(siv_bezier_bench PRIVATE siv_core siv_warnings benchmark::
 # Hausdorff distance (grid against brute force) and duplicate-edge removal (src/lines/hausdorff).
 add_executable(siv_hausdorff_bench hausdorff_bench.cpp)
 target_link_libraries(siv_hausdorff_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
+
+# Short hatching and stippling (src/npr/hatching, src/npr/stipple): 10 000 / 100 000 strokes, 100 000 / 1 000 000 dots, time per primitive.
+add_executable(siv_hatching_bench hatching_bench.cpp)
+target_link_libraries(siv_hatching_bench PRIVATE siv_core siv_warnings benchmark::benchmark)

@@ -38,6 +38,8 @@ add_library(siv_core STATIC
   npr/silhouette.cpp
   npr/shading.cpp
   npr/outline.cpp
+  npr/hatching.cpp
+  npr/stipple.cpp
   style/style.cpp
   illustrate/illustrate.cpp
   lines/edge_chain.cpp

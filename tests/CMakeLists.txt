@@ -28,6 +28,8 @@ add_executable(siv_tests
   npr/silhouette_test.cpp
   npr/shading_test.cpp
   npr/outline_test.cpp
+  npr/hatching_test.cpp
+  npr/stipple_test.cpp
   style/style_test.cpp
   illustrate/illustrate_test.cpp
   lines/canny_test.cpp

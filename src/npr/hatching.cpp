@@ -1,0 +1,298 @@
+// Short hatching (thesis 6.7): placement on a jittered grid by the tone rule (6.7.1), orientation, length and
+// taper (6.7.2 and beyond), exact clipping to the label's region polygon through a bucketed edge grid.
+#include "npr/hatching.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/checks.h"
+#include "core/error.h"
+#include "core/rng.h"
+#include "npr/silhouette.h"
+
+namespace siv {
+
+namespace {
+
+using V2 = Eigen::Vector2d;
+using V3 = Eigen::Vector3d;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kMaxGridPoints = 2e8;  // refuse a spacing that would make more candidate points than this
+
+// The light at a point's pixel, NaN read as fully lit (no strokes).
+double light_at(const LightMap& light, int x, int y) {
+  const float i = light.blurred(x, y);
+  return std::isnan(i) ? 1.0 : std::clamp(static_cast<double>(i), 0.0, 1.0);
+}
+
+// The unit world normal bilinearly interpolated at p from the pixel centres around it that have `label`;
+// zero when none has a usable normal.
+V3 normal_at(const GBuffers& g, std::uint8_t label, const V2& p) {
+  const double u = p.x() - 0.5, v = p.y() - 0.5;
+  const int x0 = static_cast<int>(std::floor(u)), y0 = static_cast<int>(std::floor(v));
+  const double fx = u - x0, fy = v - y0;
+  V3 sum = V3::Zero();
+  for (int dy = 0; dy <= 1; ++dy)
+    for (int dx = 0; dx <= 1; ++dx) {
+      const int x = x0 + dx, y = y0 + dy;
+      if (!g.label.contains(x, y) || g.label(x, y) != label) continue;
+      const double w = (dx ? fx : 1 - fx) * (dy ? fy : 1 - fy);
+      sum += w * g.normal(x, y).cast<double>();
+    }
+  const double n = sum.norm();
+  return n > 1e-12 ? V3(sum / n) : V3::Zero();
+}
+
+// A unit image direction at angle_deg anticlockwise on the page (image y points down).
+V2 direction_from_angle(double angle_deg) {
+  const double a = angle_deg * kPi / 180.0;
+  return {std::cos(a), -std::sin(a)};
+}
+
+// The foreshortening of image direction d over a surface with camera-space unit normal n: the projected
+// length of the surface tangent whose image is d, per unit of its true length (orthographic).
+double foreshortening(const V2& d, const V3& n_camera) {
+  if (std::abs(n_camera.z()) < 1e-9) return 0;
+  const double tz = -(d.x() * n_camera.x() + d.y() * n_camera.y()) / n_camera.z();
+  return 1.0 / std::sqrt(1.0 + tz * tz);
+}
+
+}  // namespace
+
+// LabelRegion: the polygon's edges bucketed on a grid that starts one pixel before the image.
+
+LabelRegion::LabelRegion(const GBuffers& g, std::uint8_t label, double cell_px)
+    : g_(&g), label_(label), cell_px_(cell_px), origin_(-1.0, -1.0) {
+  if (!(cell_px > 0) || !std::isfinite(cell_px)) throw Error("LabelRegion: cell size must be positive and finite");
+  const ClipPath clip = label_region_clip(g, label);
+  for (const ClipSubpath& s : clip.subpaths) {
+    const std::size_t n = s.points.size();
+    for (std::size_t i = 0; i < n; ++i) edges_.emplace_back(s.points[i], s.points[(i + 1) % n]);
+  }
+  cells_x_ = std::max(1, static_cast<int>(std::ceil((g.width() + 2) / cell_px)));
+  cells_y_ = std::max(1, static_cast<int>(std::ceil((g.height() + 2) / cell_px)));
+  // Counting sort of edges into the cells their boxes overlap.
+  const std::size_t cells = static_cast<std::size_t>(cells_x_) * static_cast<std::size_t>(cells_y_);
+  cell_start_.assign(cells + 1, 0);
+  auto each_cell = [&](const std::pair<V2, V2>& e, auto&& f) {
+    const int cx0 = cell_x(std::min(e.first.x(), e.second.x())), cx1 = cell_x(std::max(e.first.x(), e.second.x()));
+    const int cy0 = cell_y(std::min(e.first.y(), e.second.y())), cy1 = cell_y(std::max(e.first.y(), e.second.y()));
+    for (int cy = cy0; cy <= cy1; ++cy)
+      for (int cx = cx0; cx <= cx1; ++cx) f(static_cast<std::size_t>(cy) * static_cast<std::size_t>(cells_x_) + static_cast<std::size_t>(cx));
+  };
+  for (const auto& e : edges_) each_cell(e, [&](std::size_t c) { ++cell_start_[c + 1]; });
+  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_edges_.resize(cell_start_[cells]);
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < edges_.size(); ++i)
+    each_cell(edges_[i], [&](std::size_t c) { cell_edges_[fill[c]++] = static_cast<std::uint32_t>(i); });
+}
+
+int LabelRegion::cell_x(double x) const {
+  const double c = std::floor((x - origin_.x()) / cell_px_);
+  return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(cells_x_ - 1)));
+}
+int LabelRegion::cell_y(double y) const {
+  const double c = std::floor((y - origin_.y()) / cell_px_);
+  return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(cells_y_ - 1)));
+}
+
+template <class F>
+void LabelRegion::for_crossings(const V2& a, const V2& b, F&& f) const {
+  const V2 d = b - a;
+  const int cx0 = cell_x(std::min(a.x(), b.x())), cx1 = cell_x(std::max(a.x(), b.x()));
+  const int cy0 = cell_y(std::min(a.y(), b.y())), cy1 = cell_y(std::max(a.y(), b.y()));
+  for (int cy = cy0; cy <= cy1; ++cy)
+    for (int cx = cx0; cx <= cx1; ++cx) {
+      const std::size_t c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(cells_x_) + static_cast<std::size_t>(cx);
+      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+        const auto& [q0, q1] = edges_[cell_edges_[k]];
+        const V2 e = q1 - q0;
+        const double den = d.x() * e.y() - d.y() * e.x();
+        if (den == 0) continue;  // parallel: touching along a line is no crossing
+        const V2 w = q0 - a;
+        const double t = (w.x() * e.y() - w.y() * e.x()) / den;
+        const double u = (w.x() * d.y() - w.y() * d.x()) / den;
+        if (t < 0 || t > 1 || u < 0 || u >= 1) continue;  // half-open on the edge: a vertex counts once
+        const V2 x = q0 + u * e;
+        if (cell_x(x.x()) != cx || cell_y(x.y()) != cy) continue;  // reported by the cell that holds it
+        f(t);
+      }
+    }
+}
+
+bool LabelRegion::contains(const V2& p) const {
+  if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
+  const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
+  if (!g_->label.contains(x, y) || g_->label(x, y) != label_) return false;
+  int crossings = 0;
+  for_crossings(p, V2(x + 0.5, y + 0.5), [&](double) { ++crossings; });
+  return crossings % 2 == 0;
+}
+
+std::pair<double, double> LabelRegion::clip(const V2& p, const V2& h) const {
+  double lo = -1, hi = 1;
+  // Segment from p - h (t' = 0) to p + h (t' = 1): t = 2 t' - 1.
+  for_crossings(p - h, p + h, [&](double t01) {
+    const double t = 2 * t01 - 1;
+    if (t >= 0) hi = std::min(hi, t);
+    else lo = std::max(lo, t);
+  });
+  return {lo, hi};
+}
+
+// Principal curvature direction: a least-squares shape operator over the pixel neighbourhood.
+
+CurvatureDirection principal_direction(const GBuffers& g, const Camera& camera, std::uint8_t label, int x, int y,
+                                       int radius_px) {
+  CurvatureDirection out;
+  if (!g.label.contains(x, y) || g.label(x, y) != label) return out;
+  const V3 p0 = g.world_mm(x, y).cast<double>(), n0 = g.normal(x, y).cast<double>();
+  if (!p0.allFinite() || n0.norm() < 0.5) return out;
+  // An orthonormal tangent basis (e1, e2) at the centre pixel.
+  const V3 n = n0.normalized();
+  const V3 e1 = (std::abs(n.x()) < 0.9 ? V3::UnitX() : V3::UnitY()).cross(n).normalized();
+  const V3 e2 = n.cross(e1);
+  Eigen::Matrix2d aa = Eigen::Matrix2d::Zero(), ba = Eigen::Matrix2d::Zero();
+  int count = 0;
+  for (int dy = -radius_px; dy <= radius_px; ++dy)
+    for (int dx = -radius_px; dx <= radius_px; ++dx) {
+      const int u = x + dx, v = y + dy;
+      if ((dx == 0 && dy == 0) || !g.label.contains(u, v) || g.label(u, v) != label) continue;
+      const V3 pq = g.world_mm(u, v).cast<double>(), nq = g.normal(u, v).cast<double>();
+      if (!pq.allFinite() || nq.norm() < 0.5) continue;
+      const Eigen::Vector2d a(e1.dot(pq - p0), e2.dot(pq - p0));
+      const Eigen::Vector2d b(e1.dot(nq - n0), e2.dot(nq - n0));
+      aa += a * a.transpose();
+      ba += b * a.transpose();
+      ++count;
+    }
+  if (count < 3 || std::abs(aa.determinant()) < 1e-12 * std::max(1.0, aa.squaredNorm())) return out;
+  Eigen::Matrix2d s = ba * aa.inverse();
+  s = 0.5 * (s + s.transpose()).eval();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(s);
+  const double k0 = eig.eigenvalues()(0), k1 = eig.eigenvalues()(1);
+  const int big = std::abs(k1) >= std::abs(k0) ? 1 : 0;
+  out.k_max_per_mm = big ? k1 : k0;
+  out.k_min_per_mm = big ? k0 : k1;
+  if (std::max(std::abs(k0), std::abs(k1)) < 1e-6 || std::abs(k1 - k0) < 0.05 * (std::abs(k0) + std::abs(k1)))
+    return out;
+  const Eigen::Vector2d v = eig.eigenvectors().col(big);
+  const V3 d_world = (v.x() * e1 + v.y() * e2).normalized();
+  out.direction_camera = camera.world_from_camera.conjugate() * d_world;
+  out.is_defined = true;
+  return out;
+}
+
+// The layer.
+
+Layer hatching_layer(const GBuffers& g, const Camera& camera, const LightMap& light, std::uint8_t label,
+                     const HatchingParams& p, double page_mm_per_px, std::string name) {
+  check_hatching_params(p);
+  require_above(page_mm_per_px, 0, std::numeric_limits<double>::max(), {}, "page_mm_per_px");
+  if (label == 0) throw Error("hatching_layer: label 0 means no hit and has no hatching");
+  const int w = g.width(), h = g.height();
+  if (light.blurred.width() != w || light.blurred.height() != h)
+    throw Error("hatching_layer: the blurred light map is " + std::to_string(light.blurred.width()) + " x " +
+                std::to_string(light.blurred.height()) + ", the G-buffers are " + std::to_string(w) + " x " +
+                std::to_string(h));
+  Layer layer;
+  layer.name = std::move(name);
+  const auto labels = g.label.pixels();
+  if (std::find(labels.begin(), labels.end(), label) == labels.end()) return layer;
+
+  const double spacing_px = p.spacing_mm / page_mm_per_px, length_px = p.length_mm / page_mm_per_px;
+  const double nx = std::ceil(w / spacing_px), ny = std::ceil(h / spacing_px);
+  if (nx * ny > kMaxGridPoints)
+    throw Error("hatching_layer: spacing " + std::to_string(spacing_px) + " px gives more than 2e8 grid points");
+  const LabelRegion region(g, label, std::clamp(0.5 * length_px, 2.0, 64.0));
+  if (region.is_empty()) return layer;
+  const Eigen::Quaterniond camera_from_world = camera.world_from_camera.conjugate();
+  const V2 static_a = direction_from_angle(p.angle_a_deg), static_b = direction_from_angle(p.angle_b_deg);
+  const double end_width = p.width_pt * p.taper_end_width;
+
+  Pcg32 rng = derive_stream(p.seed, kHatchingStage, label);
+  std::size_t kept = 0;
+  for (int j = 0; j < static_cast<int>(ny); ++j)
+    for (int i = 0; i < static_cast<int>(nx); ++i) {
+      // Placement: jitter, label, tone rule (every point draws three numbers, kept or not).
+      const double jx = rng.normal(), jy = rng.normal(), s = rng.uniform(p.tone_low, p.tone_high);
+      const V2 c((i + 0.5 + p.jitter * jx) * spacing_px, (j + 0.5 + p.jitter * jy) * spacing_px);
+      if (!region.contains(c)) continue;
+      const int px = static_cast<int>(std::floor(c.x())), py = static_cast<int>(std::floor(c.y()));
+      if (light_at(light, px, py) > s) continue;
+
+      // Orientation.
+      const V3 n_world = normal_at(g, label, c);
+      const V3 n_camera = n_world.isZero() ? V3(0, 0, -1) : V3(camera_from_world * n_world);
+      V2 d = kept % 2 == 0 ? static_a : static_b;
+      if (p.orientation != HatchOrientation::Static) {
+        const V2 along_normal(n_camera.x(), n_camera.y());
+        if (along_normal.norm() > 1e-3) d = along_normal.normalized();
+        else d = static_a;
+        if (p.orientation == HatchOrientation::Curvature) {
+          const CurvatureDirection k = principal_direction(g, camera, label, px, py);
+          const V2 along_k(k.direction_camera.x(), k.direction_camera.y());
+          if (k.is_defined && along_k.norm() > 1e-3) d = along_k.normalized();
+        }
+      }
+      ++kept;
+
+      // Length, clipping to the region, taper.
+      double half = 0.5 * length_px;
+      if (p.foreshorten) half *= std::max(p.foreshorten_min, foreshortening(d, n_camera));
+      const V2 hv = half * d;
+      const auto [t_lo, t_hi] = region.clip(c, hv);
+      const V2 a = c + t_lo * hv, b = c + t_hi * hv;
+      if ((b - a).norm() < 1e-6) continue;
+      Stroke st;
+      st.kind = CurveKind::Polyline;
+      if (p.taper == 0) {
+        st.nodes = {{a, p.width_pt, p.shade}, {b, p.width_pt, p.shade}};
+      } else if (p.taper >= 0.5) {
+        st.nodes = {{a, end_width, p.shade}, {0.5 * (a + b), p.width_pt, p.shade}, {b, end_width, p.shade}};
+      } else {
+        st.nodes = {{a, end_width, p.shade},
+                    {a + p.taper * (b - a), p.width_pt, p.shade},
+                    {b - p.taper * (b - a), p.width_pt, p.shade},
+                    {b, end_width, p.shade}};
+      }
+      layer.strokes.push_back(std::move(st));
+    }
+  return layer;
+}
+
+// Parameter checks.
+
+void check_hatching_params(const HatchingParams& p, const std::filesystem::path& file, const std::string& where) {
+  require_above(p.spacing_mm, 0, 1000, file, where + ".spacing_mm");
+  require_in(p.jitter, 0, 2, file, where + ".jitter");
+  require_in(p.tone_high, 0, 1, file, where + ".tone_high");
+  require_in(p.tone_low, 0, 1, file, where + ".tone_low");
+  if (p.tone_low > p.tone_high) throw InputError(file, where + ".tone_low", "must not exceed tone_high");
+  require_above(p.length_mm, 0, 1000, file, where + ".length_mm");
+  require_above(p.width_pt, 0, 50, file, where + ".width_pt");
+  require_in(p.shade, 0, 1, file, where + ".shade");
+  require_in(p.angle_a_deg, -360, 360, file, where + ".angle_a_deg");
+  require_in(p.angle_b_deg, -360, 360, file, where + ".angle_b_deg");
+  require_in(p.foreshorten_min, 0, 1, file, where + ".foreshorten_min");
+  require_in(p.taper, 0, 0.5, file, where + ".taper");
+  require_above(p.taper_end_width, 0, 1, file, where + ".taper_end_width");
+  switch (p.orientation) {
+    case HatchOrientation::Static:
+    case HatchOrientation::Normal:
+    case HatchOrientation::Curvature:
+      break;
+    default:
+      throw InputError(file, where + ".orientation", "must be static, normal or curvature");
+  }
+}
+
+}  // namespace siv
