@@ -217,6 +217,7 @@ Layer hatching_layer(const GBuffers& g, const Camera& camera, const LightMap& li
   const Eigen::Quaterniond camera_from_world = camera.world_from_camera.conjugate();
   const V2 static_a = direction_from_angle(p.angle_a_deg), static_b = direction_from_angle(p.angle_b_deg);
   const double end_width = p.width_pt * p.taper_end_width;
+  const int curvature_radius_px = static_cast<int>(std::clamp(std::lround(0.2 * length_px), 2L, 5L));
 
   Pcg32 rng = derive_stream(p.seed, kHatchingStage, label);
   std::size_t kept = 0;
@@ -238,7 +239,7 @@ Layer hatching_layer(const GBuffers& g, const Camera& camera, const LightMap& li
         if (along_normal.norm() > 1e-3) d = along_normal.normalized();
         else d = static_a;
         if (p.orientation == HatchOrientation::Curvature) {
-          const CurvatureDirection k = principal_direction(g, camera, label, px, py);
+          const CurvatureDirection k = principal_direction(g, camera, label, px, py, curvature_radius_px);
           const V2 along_k(k.direction_camera.x(), k.direction_camera.y());
           if (k.is_defined && along_k.norm() > 1e-3) d = along_k.normalized();
         }

@@ -24,15 +24,16 @@ inline constexpr std::uint64_t kHatchingStage = 0x6861746368696e67ULL;  // "hatc
 enum class HatchOrientation {
   Static,     // angle_a_deg and angle_b_deg, alternating stroke by stroke (cross-hatching simulation)
   Normal,     // the surface normal projected into the image plane, bilinear at the point (thesis "varying")
-  Curvature,  // the direction of largest principal curvature, projected; Normal where umbilic or undefined
+  Curvature,  // the direction of largest principal curvature (fitted over about a fifth of the stroke length
+              // around the point, 2..5 px), projected; Normal where umbilic or undefined
 };
 
 struct HatchingParams {  // per interest label
-  double spacing_mm = 0.8;  // grid spacing on the page, mm; > 0
-  double jitter = 0.3;      // Gaussian std-dev of each point's x and y offset, as a fraction of spacing; 0..2
-  double tone_high = 0.9;   // s1: a point is dropped where the blurred light exceeds s ~ U[tone_low, tone_high];
-  double tone_low = 0.2;    // s2: so light <= s2 keeps every point and light >= s1 none. 0 <= s2 <= s1 <= 1
-  double length_mm = 2.5;   // stroke length on the page before clipping and foreshortening, mm; > 0
+  double spacing_mm = 0.7;  // grid spacing on the page, mm; > 0
+  double jitter = 0.5;      // Gaussian std-dev of each point's x and y offset, as a fraction of spacing; 0..2
+  double tone_high = 0.8;   // s1: a point is dropped where the blurred light exceeds s ~ U[tone_low, tone_high];
+  double tone_low = 0.15;   // s2: so light <= s2 keeps every point and light >= s1 none. 0 <= s2 <= s1 <= 1
+  double length_mm = 2.0;   // stroke length on the page before clipping and foreshortening, mm; > 0
   double width_pt = 0.35;   // full stroke width, pt; > 0
   double shade = 1.0;       // ink 0..1
   HatchOrientation orientation = HatchOrientation::Static;
