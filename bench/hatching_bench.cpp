@@ -1,7 +1,7 @@
 // Short hatching (placement, orientation and exact clipping) for about 10 000 and 100 000 strokes, and
 // stippling (placement and 6 relaxation steps) for about 100 000 and 1 000 000 dots, on a ball filling 90 % of
-// a square G-buffer with light rising left to right. The region polygon (label_region_clip, O(pixels)) is
-// timed apart, so the time per primitive at each size shows whether the rest is linear.
+// a square G-buffer with light rising left to right; the image grows with the count, so a constant time per
+// primitive means linear. The region polygon (label_region_clip, O(pixels), part of every run) is timed alone too.
 // Run: build/bench/siv_hatching_bench [--benchmark_filter=stipple]
 #include <benchmark/benchmark.h>
 
@@ -139,15 +139,16 @@ void register_all() {
   }
 }
 
-// One line per run: total, the region polygon's share, and the rest per primitive.
-void report(const std::string& key, const std::string& region_key, const char* what) {
+// One line per run: the total and its cost per primitive, and the region polygon alone (it is part of the
+// total and costs O(pixels); on a busy machine the two are timed under different load, so no difference).
+void report(const std::string& key, const std::string& region_key, int size, const char* what) {
   const auto& s = seconds();
   const auto t = s.find(key), r = s.find(region_key);
   if (t == s.end() || r == s.end()) return;
   const std::size_t n = counts()[key];
-  std::printf("%-26s %8zu %s: %8.1f ms total, %6.1f ms region polygon, %6.3f us per %s besides\n", key.c_str(), n,
-              what, 1e3 * t->second, 1e3 * r->second, n ? 1e6 * (t->second - r->second) / static_cast<double>(n) : 0.0,
-              what);
+  std::printf("%-24s %4d^2 px %8zu %s: %8.1f ms, %6.3f us per %s  (region polygon alone %6.1f ms, %5.1f ns per px)\n",
+              key.c_str(), size, n, what, 1e3 * t->second, n ? 1e6 * t->second / static_cast<double>(n) : 0.0, what,
+              1e3 * r->second, 1e9 * r->second / (static_cast<double>(size) * size));
 }
 
 }  // namespace
@@ -158,7 +159,7 @@ int main(int argc, char** argv) {
   std::printf("\n");
   for (int size : kHatchSizes)
     for (const char* o : {"static", "normal", "curvature"})
-      report(std::string("hatching/") + o + "/" + std::to_string(size), "region/" + std::to_string(size), "strokes");
-  for (int size : kStippleSizes) report("stipple/" + std::to_string(size), "region/" + std::to_string(size), "dots");
+      report(std::string("hatching/") + o + "/" + std::to_string(size), "region/" + std::to_string(size), size, "stroke");
+  for (int size : kStippleSizes) report("stipple/" + std::to_string(size), "region/" + std::to_string(size), size, "dot");
   return 0;
 }
