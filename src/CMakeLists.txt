@@ -21,6 +21,7 @@ add_library(siv_core STATIC
   phantom/phantoms.cpp
   drawing/drawing.cpp
   drawing/drawing_dump.cpp
+  drawing/layer_image.cpp
   io/itksnap_labels.cpp
   io/seg_nrrd.cpp
   segment/edit_history.cpp

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <variant>
 
+#include "drawing/layer_image.h"
+#include "npr/hatching.h"
 #include "npr/shading.h"
+#include "npr/stipple.h"
 
 namespace siv {
 
@@ -107,8 +110,34 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
     report("techniques", static_cast<double>(i + 1) / static_cast<double>(drawn.size()));
   }
 
-  // Outlines: edges found once over the whole image, then each label keeps the pieces in front of it. Line
-  // layers go above every wash.
+  // Line and dot techniques, above every wash: hatching, then stippling, then outlines on top. Each layer's
+  // own image is its strokes stamped at G-buffer resolution.
+  const double px_per_pt = (25.4 / 72.0) / page_mm_per_px;
+  const auto add_line_layer = [&](Layer layer) {
+    if (layer.strokes.empty() && layer.dots.empty()) return;
+    out.techniques.push_back({layer.name, layer_ink_image(layer, camera.width_px, camera.height_px, px_per_pt)});
+    out.drawing.layers.push_back(std::move(layer));
+  };
+  for (const int label : drawn) {
+    const LabelStyle ls = style.label_style(label);
+    if (!ls.hatching) continue;
+    HatchingParams p = *ls.hatching;
+    p.seed = style.seed;
+    add_line_layer(hatching_layer(out.gbuffers, camera, out.light, static_cast<std::uint8_t>(label), p, page_mm_per_px,
+                                  layer_name(style, segmentation, label, "hatching")));
+  }
+  report("hatching", 1);
+  for (const int label : drawn) {
+    const LabelStyle ls = style.label_style(label);
+    if (!ls.stipple) continue;
+    StippleParams p = *ls.stipple;
+    p.seed = style.seed;
+    add_line_layer(stipple_layer(out.gbuffers, camera, out.light, static_cast<std::uint8_t>(label), p, page_mm_per_px,
+                                 layer_name(style, segmentation, label, "stipple")));
+  }
+  report("stippling", 1);
+
+  // Outlines: edges found once over the whole image, then each label keeps the pieces in front of it.
   const bool any_outline = std::any_of(drawn.begin(), drawn.end(), [&](int l) { return style.label_style(l).outline.has_value(); });
   if (any_outline) {
     report("outlines", 0);
@@ -116,9 +145,8 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
     for (const int label : drawn) {
       const LabelStyle ls = style.label_style(label);
       if (!ls.outline) continue;
-      Layer layer = outline_layer(out.edges, out.gbuffers, out.light, static_cast<std::uint8_t>(label), *ls.outline,
-                                  style.outline, page_mm_per_px, style.seed, layer_name(style, segmentation, label, "outline"));
-      if (!layer.strokes.empty()) out.drawing.layers.push_back(std::move(layer));
+      add_line_layer(outline_layer(out.edges, out.gbuffers, out.light, static_cast<std::uint8_t>(label), *ls.outline,
+                                   style.outline, page_mm_per_px, style.seed, layer_name(style, segmentation, label, "outline")));
     }
     report("outlines", 1);
   }

@@ -24,7 +24,7 @@ using V2 = Eigen::Vector2d;
 using V3 = Eigen::Vector3d;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kMaxGridPoints = 2e8;  // refuse a spacing that would make more candidate points than this
+constexpr double kMaxGridPoints = 2e7;  // refuse a spacing that would make more candidate points than this
 
 // The light at a point's pixel, NaN read as fully lit (no strokes).
 double light_at(const LightMap& light, int x, int y) {
@@ -211,7 +211,8 @@ Layer hatching_layer(const GBuffers& g, const Camera& camera, const LightMap& li
   const double spacing_px = p.spacing_mm / page_mm_per_px, length_px = p.length_mm / page_mm_per_px;
   const double nx = std::ceil(w / spacing_px), ny = std::ceil(h / spacing_px);
   if (nx * ny > kMaxGridPoints)
-    throw Error("hatching_layer: spacing " + std::to_string(spacing_px) + " px gives more than 2e8 grid points");
+    throw InputError({}, "hatching.spacing_mm", "spacing " + std::to_string(p.spacing_mm) + " mm is " + std::to_string(spacing_px) +
+                                                          " G-buffer px: more than 2e7 grid points on this page (the grid covers the whole G-buffer)");
   const LabelRegion region(g, label, std::clamp(0.5 * length_px, 2.0, 64.0));
   if (region.is_empty()) return layer;
   const Eigen::Quaterniond camera_from_world = camera.world_from_camera.conjugate();

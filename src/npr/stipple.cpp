@@ -20,7 +20,7 @@ namespace {
 
 using V2 = Eigen::Vector2d;
 
-constexpr double kMaxGridPoints = 2e8;
+constexpr double kMaxGridPoints = 2e7;
 constexpr double kMinFraction = 0.02;     // floor of f in the repulsion radius (bounds the search)
 constexpr double kHexSpacing = 1.0746;    // sqrt(2 / sqrt(3)): neighbour distance of a hexagonal lattice of density 1
 
@@ -72,7 +72,8 @@ Layer stipple_layer(const GBuffers& g, const Camera& /*camera*/, const LightMap&
   const double s_px = p.spacing_mm / page_mm_per_px;
   const double nx = std::ceil(w / s_px), ny = std::ceil(h / s_px);
   if (nx * ny > kMaxGridPoints)
-    throw Error("stipple_layer: spacing " + std::to_string(s_px) + " px gives more than 2e8 grid points");
+    throw InputError({}, "stipple.spacing_mm", "spacing " + std::to_string(p.spacing_mm) + " mm is " + std::to_string(s_px) +
+                                                          " G-buffer px: more than 2e7 grid points on this page (the grid covers the whole G-buffer)");
   const LabelRegion region(g, label, std::clamp(s_px, 2.0, 64.0));
   if (region.is_empty()) return layer;
   auto fraction_at = [&](const V2& q) {

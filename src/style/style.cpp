@@ -9,6 +9,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <type_traits>
 #include <utility>
 
 #include "core/checks.h"
@@ -151,6 +152,83 @@ std::optional<ShadingLabelParams> read_shading_technique(const Reader& r, const 
   return p;
 }
 
+// A technique's value: an object of its parameters (true), or false (off, returns false); anything else fails.
+bool is_technique_object(const Reader& r, const json& v, const std::string& path) {
+  if (v.is_boolean()) {
+    if (!v.get<bool>()) return false;
+    r.fail(path, "must be an object of parameters or false, found true (write {} for the default parameters)");
+  }
+  if (!v.is_object()) r.fail(path, std::string("must be an object of parameters or false, found ") + Reader::type_name(v));
+  return true;
+}
+
+std::optional<HatchingParams> read_hatching_technique(const Reader& r, const json& v, const std::string& path) {
+  if (!is_technique_object(r, v, path)) return std::nullopt;
+  r.only_keys(v, path, {"spacing_mm", "jitter", "tone_high", "tone_low", "length_mm", "width_pt", "shade", "orientation",
+                        "angle_a_deg", "angle_b_deg", "foreshorten", "foreshorten_min", "taper", "taper_end_width"});
+  HatchingParams p;
+  for (const auto& [key, field] : std::initializer_list<std::pair<const char*, double*>>{
+           {"spacing_mm", &p.spacing_mm}, {"jitter", &p.jitter}, {"tone_high", &p.tone_high}, {"tone_low", &p.tone_low},
+           {"length_mm", &p.length_mm}, {"width_pt", &p.width_pt}, {"shade", &p.shade}, {"angle_a_deg", &p.angle_a_deg},
+           {"angle_b_deg", &p.angle_b_deg}, {"foreshorten_min", &p.foreshorten_min}, {"taper", &p.taper},
+           {"taper_end_width", &p.taper_end_width}})
+    r.read_number(v, path, key, *field);
+  if (const json* o = Reader::optional(v, "orientation"))
+    p.orientation = r.name<HatchOrientation>(*o, path + ".orientation",
+                                             [](std::string_view n) -> std::optional<HatchOrientation> {
+                                               if (n == "static") return HatchOrientation::Static;
+                                               if (n == "normal") return HatchOrientation::Normal;
+                                               if (n == "curvature") return HatchOrientation::Curvature;
+                                               return std::nullopt;
+                                             },
+                                             {"static", "normal", "curvature"});
+  if (const json* b = Reader::optional(v, "foreshorten")) p.foreshorten = r.boolean(*b, path + ".foreshorten");
+  check_hatching_params(p, r.file, path);
+  return p;
+}
+
+std::optional<StippleParams> read_stipple_technique(const Reader& r, const json& v, const std::string& path) {
+  if (!is_technique_object(r, v, path)) return std::nullopt;
+  r.only_keys(v, path, {"spacing_mm", "tone_high", "tone_low", "radius_pt", "radius_from_tone", "radius_min_pt",
+                        "radius_max_pt", "shade", "relaxation_iterations"});
+  StippleParams p;
+  for (const auto& [key, field] : std::initializer_list<std::pair<const char*, double*>>{
+           {"spacing_mm", &p.spacing_mm}, {"tone_high", &p.tone_high}, {"tone_low", &p.tone_low}, {"radius_pt", &p.radius_pt},
+           {"radius_min_pt", &p.radius_min_pt}, {"radius_max_pt", &p.radius_max_pt}, {"shade", &p.shade}})
+    r.read_number(v, path, key, *field);
+  if (const json* b = Reader::optional(v, "radius_from_tone")) p.radius_from_tone = r.boolean(*b, path + ".radius_from_tone");
+  if (const json* i = Reader::optional(v, "relaxation_iterations"))
+    p.relaxation_iterations = static_cast<int>(r.integer(*i, path + ".relaxation_iterations", 0, 100));
+  check_stipple_params(p, r.file, path);
+  return p;
+}
+
+const char* orientation_name(HatchOrientation o) {
+  switch (o) {
+    case HatchOrientation::Static: return "static";
+    case HatchOrientation::Normal: return "normal";
+    case HatchOrientation::Curvature: return "curvature";
+  }
+  return "static";
+}
+
+json hatching_json(const HatchingParams& p) {
+  return {{"spacing_mm", p.spacing_mm},   {"jitter", p.jitter},
+          {"tone_high", p.tone_high},     {"tone_low", p.tone_low},
+          {"length_mm", p.length_mm},     {"width_pt", p.width_pt},
+          {"shade", p.shade},             {"orientation", orientation_name(p.orientation)},
+          {"angle_a_deg", p.angle_a_deg}, {"angle_b_deg", p.angle_b_deg},
+          {"foreshorten", p.foreshorten}, {"foreshorten_min", p.foreshorten_min},
+          {"taper", p.taper},             {"taper_end_width", p.taper_end_width}};
+}
+
+json stipple_json(const StippleParams& p) {
+  return {{"spacing_mm", p.spacing_mm},         {"tone_high", p.tone_high},         {"tone_low", p.tone_low},
+          {"radius_pt", p.radius_pt},           {"radius_from_tone", p.radius_from_tone},
+          {"radius_min_pt", p.radius_min_pt},   {"radius_max_pt", p.radius_max_pt}, {"shade", p.shade},
+          {"relaxation_iterations", p.relaxation_iterations}};
+}
+
 std::optional<OutlineLabelParams> read_outline_technique(const Reader& r, const json& v, const std::string& path) {
   if (v.is_boolean()) {
     if (!v.get<bool>()) return std::nullopt;
@@ -240,9 +318,9 @@ std::string read_label_name(const Reader& r, const json& v, const std::string& p
 LabelStyle read_label(const Reader& r, const json& v, const std::string& path, bool is_default) {
   r.expect_object(v, path);
   if (is_default)
-    r.only_keys(v, path, {"draw", "shading", "outline"});
+    r.only_keys(v, path, {"draw", "shading", "outline", "hatching", "stipple"});
   else
-    r.only_keys(v, path, {"name", "draw", "shading", "outline"});
+    r.only_keys(v, path, {"name", "draw", "shading", "outline", "hatching", "stipple"});
   LabelStyle l;
   if (const json* n = Reader::optional(v, "name")) l.name = read_label_name(r, *n, path + ".name");
   if (const json* d = Reader::optional(v, "draw")) l.draw = r.boolean(*d, path + ".draw");
@@ -254,6 +332,14 @@ LabelStyle read_label(const Reader& r, const json& v, const std::string& path, b
     l.outline = read_outline_technique(r, *t, path + ".outline");
   else
     l.inherits_outline = !is_default;
+  if (const json* t = Reader::optional(v, "hatching"))
+    l.hatching = read_hatching_technique(r, *t, path + ".hatching");
+  else
+    l.inherits_hatching = !is_default;
+  if (const json* t = Reader::optional(v, "stipple"))
+    l.stipple = read_stipple_technique(r, *t, path + ".stipple");
+  else
+    l.inherits_stipple = !is_default;
   return l;
 }
 
@@ -284,6 +370,8 @@ json label_json(const LabelStyle& l, bool is_default) {
   if (is_default || !l.inherits_shading)
     j["shading"] = l.shading ? json{{"threshold", l.shading->threshold}} : json(false);
   if (is_default || !l.inherits_outline) j["outline"] = l.outline ? outline_label_json(*l.outline) : json(false);
+  if (is_default || !l.inherits_hatching) j["hatching"] = l.hatching ? hatching_json(*l.hatching) : json(false);
+  if (is_default || !l.inherits_stipple) j["stipple"] = l.stipple ? stipple_json(*l.stipple) : json(false);
   return j;
 }
 
@@ -301,22 +389,27 @@ LabelStyle Style::label_style(int label) const {
   LabelStyle off;
   off.draw = false;
   if (label < 1 || label > kMaxLabel) return off;
-  const auto default_shading =
-      default_label && !default_label->inherits_shading ? default_label->shading : std::nullopt;
-  const auto default_outline =
-      default_label && !default_label->inherits_outline ? default_label->outline : std::nullopt;
-  if (const auto it = labels.find(label); it != labels.end()) {
-    LabelStyle s = it->second;
-    if (s.inherits_shading) s.shading = default_shading;
-    if (s.inherits_outline) s.outline = default_outline;
-    s.inherits_shading = s.inherits_outline = false;
-    return s;
-  }
-  if (!default_label) return off;
+  // The default's technique, or none (a "labels.default" entry never inherits).
+  const auto from_default = [&](auto LabelStyle::*technique, bool LabelStyle::*inherits) {
+    using T = std::remove_reference_t<decltype(off.*technique)>;
+    return default_label && !(*default_label.*inherits) ? *default_label.*technique : T{};
+  };
+  const auto merge = [&](LabelStyle& s, auto LabelStyle::*technique, bool LabelStyle::*inherits) {
+    if (s.*inherits) s.*technique = from_default(technique, inherits);
+    s.*inherits = false;
+  };
   LabelStyle s;
-  s.draw = default_label->draw;
-  s.shading = default_shading;
-  s.outline = default_outline;
+  if (const auto it = labels.find(label); it != labels.end()) {
+    s = it->second;
+  } else {
+    if (!default_label) return off;
+    s.draw = default_label->draw;
+    s.inherits_shading = s.inherits_outline = s.inherits_hatching = s.inherits_stipple = true;
+  }
+  merge(s, &LabelStyle::shading, &LabelStyle::inherits_shading);
+  merge(s, &LabelStyle::outline, &LabelStyle::inherits_outline);
+  merge(s, &LabelStyle::hatching, &LabelStyle::inherits_hatching);
+  merge(s, &LabelStyle::stipple, &LabelStyle::inherits_stipple);
   return s;
 }
 

@@ -18,8 +18,10 @@
 #include "gbuffer/gradient.h"
 #include "gbuffer/raycast.h"
 #include "light/light_map.h"
+#include "npr/hatching.h"
 #include "npr/outline.h"
 #include "npr/shading.h"
+#include "npr/stipple.h"
 
 namespace siv {
 
@@ -53,8 +55,14 @@ struct LabelStyle {
   bool inherits_shading = false;  // "labels.N" only: "shading" was absent, take the default's
   std::optional<OutlineLabelParams> outline;
   bool inherits_outline = false;  // "labels.N" only: "outline" was absent, take the default's
+  std::optional<HatchingParams> hatching;  // its seed is not read from the file: illustrate() sets Style::seed
+  bool inherits_hatching = false;
+  std::optional<StippleParams> stipple;    // likewise
+  bool inherits_stipple = false;
   // Meaningful on label_style()'s result.
-  bool is_drawn() const { return draw && (shading.has_value() || outline.has_value()); }
+  bool is_drawn() const {
+    return draw && (shading.has_value() || outline.has_value() || hatching.has_value() || stipple.has_value());
+  }
   friend bool operator==(const LabelStyle&, const LabelStyle&) = default;
 };
 

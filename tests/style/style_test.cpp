@@ -41,6 +41,19 @@ struct StringMaker<siv::LabelStyle> {
 
 namespace {
 
+// A label entry with shading and outline as given; hatching and stipple off, inherited like the outline.
+LabelStyle make_label(std::string name, bool draw, std::optional<ShadingLabelParams> shading, bool inherits_shading,
+                      std::optional<OutlineLabelParams> outline, bool inherits_outline) {
+  LabelStyle l;
+  l.name = std::move(name);
+  l.draw = draw;
+  l.shading = shading;
+  l.inherits_shading = inherits_shading;
+  l.outline = outline;
+  l.inherits_outline = l.inherits_hatching = l.inherits_stipple = inherits_outline;
+  return l;
+}
+
 const std::filesystem::path kFile = "looks/test-style.json";
 
 void write_text(const std::filesystem::path& p, const std::string& text) {
@@ -154,11 +167,11 @@ TEST_CASE("A style written to JSON reads back equal", "[style]") {
   SECTION("labels of every kind: inherited, off, own parameters, not drawn, named") {
     Style s;
     s.background = Polarity::WhiteOnBlack;
-    s.default_label = LabelStyle{"", true, ShadingLabelParams{0.25}, false, std::nullopt, false};
-    s.labels[1] = LabelStyle{"skull", true, std::nullopt, true, std::nullopt, false};
-    s.labels[2] = LabelStyle{"brain", true, std::nullopt, false, std::nullopt, false};
-    s.labels[3] = LabelStyle{"", false, ShadingLabelParams{0.5}, false, std::nullopt, false};
-    s.labels[255] = LabelStyle{"last", true, ShadingLabelParams{0}, false, std::nullopt, false};
+    s.default_label = make_label("", true, ShadingLabelParams{0.25}, false, std::nullopt, false);
+    s.labels[1] = make_label("skull", true, std::nullopt, true, std::nullopt, false);
+    s.labels[2] = make_label("brain", true, std::nullopt, false, std::nullopt, false);
+    s.labels[3] = make_label("", false, ShadingLabelParams{0.5}, false, std::nullopt, false);
+    s.labels[255] = make_label("last", true, ShadingLabelParams{0}, false, std::nullopt, false);
     const json j = style_to_json(s);
     CHECK(parse_style(j) == s);
     CHECK(parse_style(json::parse(j.dump())) == s);
@@ -199,8 +212,8 @@ TEST_CASE("Missing keys take the defaults", "[style]") {
   expected.page.width_mm = 200;
   expected.light.theta_deg = 45;
   expected.default_label =
-      LabelStyle{"", true, std::nullopt, false, std::nullopt, false};  // in the default, a missing technique is off
-  expected.labels[4] = LabelStyle{"", true, std::nullopt, true, std::nullopt, true};  // in an entry, it is inherited
+      make_label("", true, std::nullopt, false, std::nullopt, false);  // in the default, a missing technique is off
+  expected.labels[4] = make_label("", true, std::nullopt, true, std::nullopt, true);  // in an entry, it is inherited
   CHECK(partial == expected);
   CHECK(parse_style(json::parse(R"({"format": "siv-style", "labels": {"default": {"shading": {}}}})"))
             .default_label->shading == ShadingLabelParams{});
@@ -213,7 +226,9 @@ TEST_CASE("Unknown keys are refused with their full key path", "[style]") {
   check_names(with("light.blur_sigma_px", 1), "light.blur_sigma_px");  // the file gives it in mm
   check_names(with("shading.threshold", 0.1), "shading.threshold");    // a per-label key at the global level
   check_names(with("labels.3.shading.tresh", 0.1), "labels.3.shading.tresh");
-  check_names(with("labels.3.hatching", false), "labels.3.hatching");
+  check_names(with("labels.3.engraving", false), "labels.3.engraving");
+  check_names(with("labels.3.hatching.spacing", 1), "labels.3.hatching.spacing");
+  check_names(with("labels.default.stipple.seed", 3), "labels.default.stipple.seed");  // the seed is global
   check_names(with("labels.default.name", "all"), "labels.default.name");  // a name belongs to one label
 
   // The message says which keys are allowed there.
@@ -433,8 +448,8 @@ TEST_CASE("read_style names the file for unreadable files, syntax errors and bad
 
   SECTION("a good file reads back what was written") {
     Style s;
-    s.default_label = LabelStyle{"", true, ShadingLabelParams{0.3}, false, std::nullopt, false};
-    s.labels[7] = LabelStyle{"jaw", true, std::nullopt, true, std::nullopt, false};
+    s.default_label = make_label("", true, ShadingLabelParams{0.3}, false, std::nullopt, false);
+    s.labels[7] = make_label("jaw", true, std::nullopt, true, std::nullopt, false);
     const auto path = dir / "good.json";
     write_text(path, style_to_json(s).dump(2));
     CHECK(read_style(path) == s);
@@ -468,7 +483,7 @@ TEST_CASE("A label entry overrides the default technique by technique", "[style]
     for (int label = 0; label <= 256; ++label) CHECK_FALSE(s.label_style(label).inherits_shading);
   }
   SECTION("an unlisted label gets the default") {
-    CHECK(s.label_style(7) == LabelStyle{"", true, ShadingLabelParams{0.2}, false, std::nullopt, false});
+    CHECK(s.label_style(7) == make_label("", true, ShadingLabelParams{0.2}, false, std::nullopt, false));
     CHECK(s.label_style(255).is_drawn());
   }
   SECTION("labels outside 1..255 are never drawn") {
@@ -591,7 +606,7 @@ TEST_CASE("The presets README documents every key of the style format", "[style]
   const std::string readme = read_text_file(presets_dir() / "README.md");
   Style s;
   s.default_label = LabelStyle{};
-  s.labels[1] = LabelStyle{"skull", true, ShadingLabelParams{}, false, std::nullopt, false};
+  s.labels[1] = make_label("skull", true, ShadingLabelParams{}, false, std::nullopt, false);
   std::set<std::string> paths;
   key_paths(style_to_json(s), "", paths);
   CHECK(paths.count("labels.N.shading.threshold") == 1);
@@ -630,4 +645,34 @@ TEST_CASE("Outline settings read, merge and round-trip, and their errors name th
   check_names(with("labels.1.outline.width_min_pt", 3), "labels.1.outline.width_min_pt");  // above max
   check_names(with("labels.1.outline.shade", 2), "labels.1.outline.shade");
   check_names(with("labels.1.outline", true), "labels.1.outline");
+}
+
+TEST_CASE("Hatching and stippling settings read, merge and round-trip, and their errors name the key", "[style]") {
+  const json j = json::parse(R"({"format": "siv-style", "seed": 42,
+    "labels": {"default": {"hatching": {"spacing_mm": 0.9, "orientation": "curvature", "foreshorten": true}},
+               "2": {"hatching": false, "stipple": {"spacing_mm": 0.3, "radius_from_tone": true, "relaxation_iterations": 3}},
+               "3": {"shading": {}}}})");
+  const Style s = parse_style(j);
+  CHECK(s.seed == 42);
+  REQUIRE(s.label_style(1).hatching);
+  CHECK(s.label_style(1).hatching->spacing_mm == 0.9);
+  CHECK(s.label_style(1).hatching->orientation == HatchOrientation::Curvature);
+  CHECK(s.label_style(1).hatching->foreshorten);
+  CHECK_FALSE(s.label_style(1).stipple);
+  CHECK_FALSE(s.label_style(2).hatching);  // turned off
+  REQUIRE(s.label_style(2).stipple);
+  CHECK(s.label_style(2).stipple->spacing_mm == 0.3);
+  CHECK(s.label_style(2).stipple->radius_from_tone);
+  CHECK(s.label_style(2).stipple->relaxation_iterations == 3);
+  CHECK(s.label_style(3).hatching);  // inherited beside its own shading
+  CHECK(s.label_style(3).is_drawn());
+  CHECK(parse_style(style_to_json(s)) == s);
+
+  check_names(with("labels.default.hatching.orientation", "diagonal"), "labels.default.hatching.orientation");
+  check_names(with("labels.1.hatching.tone_low", 0.9), "labels.1.hatching.tone_low");  // above tone_high 0.8
+  check_names(with("labels.1.stipple.spacing_mm", -1), "labels.1.stipple.spacing_mm");
+  check_names(with("labels.1.stipple.relaxation_iterations", 2.5), "labels.1.stipple.relaxation_iterations");
+  check_names(with("labels.1.stipple", true), "labels.1.stipple");
+  check_names(with("seed", -1), "seed");
+  check_names(with("seed", 0.5), "seed");
 }
