@@ -234,7 +234,8 @@ Layer hatching_layer(const GBuffers& g, const Camera& camera, const LightMap& li
       // Orientation.
       const V3 n_world = normal_at(g, label, c);
       const V3 n_camera = n_world.isZero() ? V3(0, 0, -1) : V3(camera_from_world * n_world);
-      V2 d = kept % 2 == 0 ? static_a : static_b;
+      const bool crossed = light_at(light, px, py) < p.cross_below || p.cross_below >= 1;
+      V2 d = crossed && kept % 2 == 1 ? static_b : static_a;
       if (p.orientation != HatchOrientation::Static) {
         const V2 along_normal(n_camera.x(), n_camera.y());
         if (along_normal.norm() > 1e-3) d = along_normal.normalized();
@@ -287,6 +288,7 @@ void check_hatching_params(const HatchingParams& p, const std::filesystem::path&
   require_in(p.foreshorten_min, 0, 1, file, where + ".foreshorten_min");
   require_in(p.taper, 0, 0.5, file, where + ".taper");
   require_above(p.taper_end_width, 0, 1, file, where + ".taper_end_width");
+  require_in(p.cross_below, 0, 1, file, where + ".cross_below");
   switch (p.orientation) {
     case HatchOrientation::Static:
     case HatchOrientation::Normal:

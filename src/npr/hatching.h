@@ -39,6 +39,9 @@ struct HatchingParams {  // per interest label
   HatchOrientation orientation = HatchOrientation::Static;
   double angle_a_deg = 45;   // static directions, degrees anticlockwise on the page from the image's +x;
   double angle_b_deg = 135;  // the first one is also the fallback where a normal faces the viewer
+  double cross_below = 1.0;  // static mode: strokes alternate a and b only where the blurred light is below
+                             // this, elsewhere all run along a (single hatching in the midtones, crossed in
+                             // the shadows, as engravers do); 1 = alternate everywhere (the thesis); 0..1
   bool foreshorten = false;  // shorten each stroke as if drawn on the surface: by 1 / sqrt(1 + t_z^2) for the
                              // tangent (d, t_z) over image direction d (so by |n_z| along the projected normal)
   double foreshorten_min = 0.2;  // the shortest a stroke gets from foreshortening, fraction of length; 0..1

@@ -165,13 +165,14 @@ bool is_technique_object(const Reader& r, const json& v, const std::string& path
 std::optional<HatchingParams> read_hatching_technique(const Reader& r, const json& v, const std::string& path) {
   if (!is_technique_object(r, v, path)) return std::nullopt;
   r.only_keys(v, path, {"spacing_mm", "jitter", "tone_high", "tone_low", "length_mm", "width_pt", "shade", "orientation",
-                        "angle_a_deg", "angle_b_deg", "foreshorten", "foreshorten_min", "taper", "taper_end_width"});
+                        "angle_a_deg", "angle_b_deg", "foreshorten", "foreshorten_min", "taper", "taper_end_width",
+                        "cross_below"});
   HatchingParams p;
   for (const auto& [key, field] : std::initializer_list<std::pair<const char*, double*>>{
            {"spacing_mm", &p.spacing_mm}, {"jitter", &p.jitter}, {"tone_high", &p.tone_high}, {"tone_low", &p.tone_low},
            {"length_mm", &p.length_mm}, {"width_pt", &p.width_pt}, {"shade", &p.shade}, {"angle_a_deg", &p.angle_a_deg},
            {"angle_b_deg", &p.angle_b_deg}, {"foreshorten_min", &p.foreshorten_min}, {"taper", &p.taper},
-           {"taper_end_width", &p.taper_end_width}})
+           {"taper_end_width", &p.taper_end_width}, {"cross_below", &p.cross_below}})
     r.read_number(v, path, key, *field);
   if (const json* o = Reader::optional(v, "orientation"))
     p.orientation = r.name<HatchOrientation>(*o, path + ".orientation",
@@ -219,7 +220,8 @@ json hatching_json(const HatchingParams& p) {
           {"shade", p.shade},             {"orientation", orientation_name(p.orientation)},
           {"angle_a_deg", p.angle_a_deg}, {"angle_b_deg", p.angle_b_deg},
           {"foreshorten", p.foreshorten}, {"foreshorten_min", p.foreshorten_min},
-          {"taper", p.taper},             {"taper_end_width", p.taper_end_width}};
+          {"taper", p.taper},             {"taper_end_width", p.taper_end_width},
+          {"cross_below", p.cross_below}};
 }
 
 json stipple_json(const StippleParams& p) {

@@ -256,6 +256,32 @@ TEST_CASE("Static hatching alternates its two orientations stroke by stroke", "[
   }
 }
 
+TEST_CASE("With cross_below, only the shadows are cross-hatched", "[hatching]") {
+  const GBuffers g = flat(400, 200);
+  HatchingParams p;
+  p.angle_a_deg = 30;
+  p.angle_b_deg = 120;
+  p.tone_low = 0.9;  // keep nearly every point, so both halves have many strokes
+  p.tone_high = 1.0;
+  p.cross_below = 0.5;
+  const LightMap light = ramp_light(g);
+  const Layer l = siv::hatching_layer(g, camera_of(400, 200), light, 1, p, 0.1, "h");
+  const V2 a(std::cos(30 * kPi / 180), -std::sin(30 * kPi / 180)), b(std::cos(120 * kPi / 180), -std::sin(120 * kPi / 180));
+  int lit_b = 0, lit = 0, dark_a = 0, dark_b = 0;
+  for (const siv::Stroke& s : l.strokes) {
+    const V2 m = midpoint(s), d = direction(s);
+    const bool along_b = std::abs(cross(d, b)) < 1e-9;
+    CHECK((along_b || std::abs(cross(d, a)) < 1e-9));
+    const double light_here = light.blurred(static_cast<int>(m.x()), static_cast<int>(m.y()));
+    if (light_here > 0.55) ++lit, lit_b += along_b;  // away from the threshold: the centre's pixel decides
+    if (light_here < 0.45) (along_b ? dark_b : dark_a)++;
+  }
+  REQUIRE(lit > 100);
+  CHECK(lit_b == 0);                               // one direction in the light
+  CHECK(dark_b > 100);                             // both in the shadow,
+  CHECK(std::abs(dark_a - dark_b) <= 0.1 * (dark_a + dark_b) + 2);  // about half and half
+}
+
 TEST_CASE("Normal-oriented hatching on a sphere runs along the projected normal, foreshortened", "[hatching]") {
   const double r = 80;
   const GBuffers g = sphere(200, r);
