@@ -13,7 +13,7 @@ std::string format_error_location(const std::filesystem::path& file, const std::
 }
 
 InputError::InputError(std::filesystem::path file, std::string field, const std::string& message)
-    : Error(format_error_location(file, field, message)), file_(std::move(file)), field_(std::move(field)) {}
+    : Error(format_error_location(file, field, message)), file_(std::move(file)), field_(std::move(field)), message_(message) {}
 
 IoError::IoError(std::filesystem::path file, const std::string& message)
     : Error(format_error_location(file, "", message)), file_(std::move(file)) {}

@@ -21,10 +21,12 @@ class InputError : public Error {
   InputError(std::filesystem::path file, std::string field, const std::string& message);
   const std::filesystem::path& file() const { return file_; }
   const std::string& field() const { return field_; }
+  const std::string& message() const { return message_; }  // what() without the file and field
 
  private:
   std::filesystem::path file_;
   std::string field_;
+  std::string message_;
 };
 
 // The operating system refused: a file that cannot be opened, read, written or renamed.

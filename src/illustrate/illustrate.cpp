@@ -113,6 +113,14 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
   // Line and dot techniques, above every wash: hatching, then stippling, then outlines on top. Each layer's
   // own image is its strokes stamped at G-buffer resolution.
   const double px_per_pt = (25.4 / 72.0) / page_mm_per_px;
+  // A technique's parameter error names the label's key path in the style ("labels.2.stipple.spacing_mm").
+  const auto for_label = [](int label, const auto& make) {
+    try {
+      return make();
+    } catch (const InputError& e) {
+      throw InputError(e.file(), "labels." + std::to_string(label) + "." + e.field(), e.message());
+    }
+  };
   const auto add_line_layer = [&](Layer layer) {
     if (layer.strokes.empty() && layer.dots.empty()) return;
     out.techniques.push_back({layer.name, layer_ink_image(layer, camera.width_px, camera.height_px, px_per_pt)});
@@ -123,8 +131,10 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
     if (!ls.hatching) continue;
     HatchingParams p = *ls.hatching;
     p.seed = style.seed;
-    add_line_layer(hatching_layer(out.gbuffers, camera, out.light, static_cast<std::uint8_t>(label), p, page_mm_per_px,
-                                  layer_name(style, segmentation, label, "hatching")));
+    add_line_layer(for_label(label, [&] {
+      return hatching_layer(out.gbuffers, camera, out.light, static_cast<std::uint8_t>(label), p, page_mm_per_px,
+                            layer_name(style, segmentation, label, "hatching"));
+    }));
   }
   report("hatching", 1);
   for (const int label : drawn) {
@@ -132,8 +142,10 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
     if (!ls.stipple) continue;
     StippleParams p = *ls.stipple;
     p.seed = style.seed;
-    add_line_layer(stipple_layer(out.gbuffers, camera, out.light, static_cast<std::uint8_t>(label), p, page_mm_per_px,
-                                 layer_name(style, segmentation, label, "stipple")));
+    add_line_layer(for_label(label, [&] {
+      return stipple_layer(out.gbuffers, camera, out.light, static_cast<std::uint8_t>(label), p, page_mm_per_px,
+                           layer_name(style, segmentation, label, "stipple"));
+    }));
   }
   report("stippling", 1);
 

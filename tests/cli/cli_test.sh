@@ -204,6 +204,18 @@ for f in edges_silhouette edges_depth edges_normal edges_combined; do
   check "dump-buffers writes $f.png" test -s "$tmp/lines/$f.png"
 done
 
+for preset in hatching stipple; do
+  run render --session "$tmp/demo/cranium.session.json" --style $preset --size 256 -o "$tmp/$preset.pdf" --dump-buffers "$tmp/$preset" -q
+  check "render with the $preset preset exits 0" rc_is 0
+  check "dump-buffers writes the skull's $preset image" test -s "$tmp/$preset/skull_$preset.png"
+done
+check "the hatching drawing has strokes" out_has "strokes"
+printf '{"format": "siv-style", "labels": {"1": {"stipple": {"spacing_mm": 0.00001}}}}' >"$tmp/finestipple.json"
+run render --session "$tmp/demo/cranium.session.json" --style "$tmp/finestipple.json" --size 256 -o "$tmp/fine.png"
+check "too fine a stipple spacing exits 2" rc_is 2
+check "the error names labels.1.stipple.spacing_mm" err_has "labels.1.stipple.spacing_mm"
+check "no output for too fine a spacing" test ! -e "$tmp/fine.png"
+
 run render --session "$tmp/demo/cranium.session.json" -o "$tmp/x.tiff"
 check "an unknown output format exits 2" rc_is 2
 check "the error names the output" err_has "x.tiff"
