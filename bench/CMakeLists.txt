@@ -58,3 +58,8 @@ target_link_libraries(siv_hausdorff_bench PRIVATE siv_core siv_warnings benchmar
 # Short hatching and stippling (src/npr/hatching, src/npr/stipple): 10 000 / 100 000 strokes, 100 000 / 1 000 000 dots, time per primitive.
 add_executable(siv_hatching_bench hatching_bench.cpp)
 target_link_libraries(siv_hatching_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
+
+# Copper-plate lines (src/npr/copperplate): the one-pass contour extractor against one plane at a time, 512^2 ..
+# 2048^2 with 20, 100 and 500 planes; prints the ratios.
+add_executable(siv_copperplate_bench copperplate_bench.cpp)
+target_link_libraries(siv_copperplate_bench PRIVATE siv_core siv_warnings benchmark::benchmark)

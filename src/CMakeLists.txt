@@ -40,6 +40,7 @@ add_library(siv_core STATIC
   npr/outline.cpp
   npr/hatching.cpp
   npr/stipple.cpp
+  npr/copperplate.cpp
   style/style.cpp
   illustrate/illustrate.cpp
   lines/edge_chain.cpp

@@ -30,6 +30,7 @@ add_executable(siv_tests
   npr/outline_test.cpp
   npr/hatching_test.cpp
   npr/stipple_test.cpp
+  npr/copperplate_test.cpp
   style/style_test.cpp
   illustrate/illustrate_test.cpp
   lines/canny_test.cpp
