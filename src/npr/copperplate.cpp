@@ -270,6 +270,7 @@ void check_copperplate_params(const CopperplateParams& p, const std::filesystem:
   require_in(p.depth_cutoff, 0, 1, file, where + ".depth_cutoff");
   require_in(p.depth_fade, 0, 1, file, where + ".depth_fade");
   require_in(p.half_level_below, 0, 1, file, where + ".half_level_below");
+  require_in(p.tone_blur_mm, 0, 10, file, where + ".tone_blur_mm");
   require_in(p.cross_below, 0, 1, file, where + ".cross_below");
   if (p.cross_family) check_family(*p.cross_family, file, where + ".cross_family");
   require_in(p.cross_turn_deg, -180, 180, file, where + ".cross_turn_deg");
@@ -565,6 +566,10 @@ Layer copperplate_layer(const GBuffers& g, const Camera& camera, const LightMap&
     return depth_range > 0 ? std::clamp((sample(g.depth_mm, q) - near) / depth_range, 0.0, 1.0) : 0.0;
   };
   const LabelRegion region(g, label, 8.0);
+  Image<std::uint8_t> mask(g.width(), g.height(), 0);
+  for (int y = 0; y < g.height(); ++y)
+    for (int x = 0; x < g.width(); ++x) mask(x, y) = g.label(x, y) == label ? 1 : 0;
+  const Image<float> tone = gaussian_blur(light.blurred, p.tone_blur_mm / page_mm_per_px, &mask);
 
   Pcg32 wave_rng = derive_stream(p.seed, kCopperplateWaveStage, label);
   const WaveParams wave{p.line.wave_amplitude_mm / page_mm_per_px, p.line.wave_length_mm / page_mm_per_px};
@@ -593,7 +598,7 @@ Layer copperplate_layer(const GBuffers& g, const Camera& camera, const LightMap&
       std::vector<double> margin(chain.points.size());
       for (std::size_t i = 0; i < chain.points.size(); ++i) {
         const V2& q = chain.points[i];
-        const double lit = sample(light.blurred, q);
+        const double lit = sample(tone, q);
         double m = set.below - lit;
         if (p.highlight_cutoff > 0) m = std::min(m, p.highlight_cutoff - lit);
         if (p.highlight_cutoff < 0) m = std::min(m, lit + p.highlight_cutoff);

@@ -33,9 +33,12 @@ enum class PlaneAxis { X, Y, Z, View };
 // so tilt 0 keeps the axis, tilt 90 with azimuth 0 gives u. `rotation` is the trackball's (or the style
 // file's quaternion), applied last in world space.
 struct PlaneFamily {
-  PlaneAxis axis = PlaneAxis::Z;  // Z: the patient's axial planes, horizontal lines in an anterior view
-  double tilt_deg = 0;            // the normal's angle away from the axis, degrees; -180..180
-  double azimuth_deg = 0;         // the direction of that tilt about the axis, degrees from u toward v; -360..360
+  // The default: axial planes (Z) tilted 40 degrees toward posterior (+Y in LPS), so in an anterior view they
+  // cut the face obliquely and the lines bend with its relief (planes containing the view direction would
+  // project to straight lines whatever the shape).
+  PlaneAxis axis = PlaneAxis::Z;
+  double tilt_deg = 40;           // the normal's angle away from the axis, degrees; -180..180
+  double azimuth_deg = 90;         // the direction of that tilt about the axis, degrees from u toward v; -360..360
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // world rotation applied last; unit (1e-6)
   friend bool operator==(const PlaneFamily& a, const PlaneFamily& b);
 };
@@ -65,6 +68,9 @@ struct CopperplateParams {  // per interest label
   // Densification in shadow: the half levels f = k + 1/2 where the light is below half_level_below, and a second
   // family (cross-hatching) where it is below cross_below; 0 = never. Both 0..1.
   double half_level_below = 0.4;
+  // The cutoffs and thresholds read the blurred light map blurred again over the label by this sigma in page mm,
+  // so a line does not break into dashes at every ripple of the light; widths read it unblurred. 0..10.
+  double tone_blur_mm = 0.6;
   double cross_below = 0.2;
   std::optional<PlaneFamily> cross_family;  // empty: the main normal turned cross_turn_deg about the view
                                             // direction (about camera x when the main normal is the view)

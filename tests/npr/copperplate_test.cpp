@@ -115,6 +115,8 @@ LightMap constant_light(const GBuffers& g, float value) {
 CopperplateParams plain(PlaneAxis axis, SpacingMode mode, double spacing) {
   CopperplateParams p;
   p.family.axis = axis;
+  p.family.tilt_deg = 0;
+  p.family.azimuth_deg = 0;
   p.spacing_mode = mode;
   p.spacing_mm = spacing;
   p.highlight_cutoff = 0;
@@ -396,16 +398,19 @@ TEST_CASE("copperplate: orientation: axes, angles, quaternion and the crossing f
   CopperplateParams p;
   p.family.axis = PlaneAxis::Z;
   p.family.tilt_deg = 90;
+  p.family.azimuth_deg = 0;
   CHECK((siv::plane_normal(p, cam) - V3::UnitX()).norm() < 1e-12);
   p.family.azimuth_deg = 90;
   CHECK((siv::plane_normal(p, cam) - V3::UnitY()).norm() < 1e-12);
   p.family = {};
   p.family.axis = PlaneAxis::X;
+  p.family.tilt_deg = 0;
   p.family.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(3.14159265358979323846 / 2, V3::UnitZ()));
   CHECK((siv::plane_normal(p, cam) - V3::UnitY()).norm() < 1e-12);
   // The crossing family turns the normal 90 degrees about the view direction ...
   p.family = {};
   p.family.axis = PlaneAxis::X;
+  p.family.tilt_deg = 0;
   CHECK((siv::cross_plane_normal(p, cam) - V3::UnitY()).norm() < 1e-12);
   // ... or about camera x when the normal is the view direction.
   p.family.axis = PlaneAxis::View;
