@@ -243,6 +243,41 @@ std::vector<EdgeChain> cut_by_margin(const EdgeChain& c, const std::vector<doubl
   return out;
 }
 
+// The local gap between consecutive levels of the field, 1 / |grad f| in image px (central differences over
+// joined neighbours, one-sided at the ends); a large finite value where f is flat or undefined.
+Image<float> level_gap_px(const LevelField& field) {
+  constexpr float kFar = 1e6f;
+  const int w = field.f.width(), h = field.f.height();
+  Image<float> gap(w, h, kFar);
+  const auto joined = [&](int x, int y, int dx, int dy) {
+    if (dx > 0) return (field.joins(x, y) & kJoinRight) != 0;
+    if (dy > 0) return (field.joins(x, y) & kJoinDown) != 0;
+    if (dx < 0) return x > 0 && (field.joins(x - 1, y) & kJoinRight) != 0;
+    return y > 0 && (field.joins(x, y - 1) & kJoinDown) != 0;
+  };
+  const auto derivative = [&](int x, int y, int dx, int dy) {
+    const bool fwd = joined(x, y, dx, dy), back = joined(x, y, -dx, -dy);
+    if (fwd && back) return 0.5 * (field.f(x + dx, y + dy) - field.f(x - dx, y - dy));
+    if (fwd) return field.f(x + dx, y + dy) - field.f(x, y);
+    if (back) return field.f(x, y) - field.f(x - dx, y - dy);
+    return 0.0;
+  };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (std::isnan(field.f(x, y))) continue;
+      const double slope = std::hypot(derivative(x, y, 1, 0), derivative(x, y, 0, 1));
+      if (slope > 1 / static_cast<double>(kFar)) gap(x, y) = static_cast<float>(1 / slope);
+    }
+  return gap;
+}
+
+// 2^(trailing zero bits of k), at most 2^8 (k = 0 counts as 2^8).
+double level_rank_factor(long long k) {
+  int zeros = 0;
+  while (zeros < 8 && (k & 1) == 0) k >>= 1, ++zeros;
+  return static_cast<double>(1 << zeros);
+}
+
 }  // namespace
 
 bool operator==(const PlaneFamily& a, const PlaneFamily& b) {
@@ -271,6 +306,7 @@ void check_copperplate_params(const CopperplateParams& p, const std::filesystem:
   require_in(p.depth_fade, 0, 1, file, where + ".depth_fade");
   require_in(p.half_level_below, 0, 1, file, where + ".half_level_below");
   require_in(p.tone_blur_mm, 0, 10, file, where + ".tone_blur_mm");
+  require_in(p.min_gap_mm, 0, 100, file, where + ".min_gap_mm");
   require_in(p.cross_below, 0, 1, file, where + ".cross_below");
   if (p.cross_family) check_family(*p.cross_family, file, where + ".cross_family");
   require_in(p.cross_turn_deg, -180, 180, file, where + ".cross_turn_deg");
@@ -544,16 +580,23 @@ Layer copperplate_layer(const GBuffers& g, const Camera& camera, const LightMap&
   // The line sets: main levels, half levels and the crossing family, each with its light threshold.
   struct LineSet {
     std::vector<EdgeChain> chains;
-    double below;  // drawn only where the light is below this (> 1: everywhere)
+    double below;              // drawn only where the light is below this (> 1: everywhere)
+    const Image<float>* gap;   // the field's level gap, px (min_gap_mm)
+    bool is_half;
   };
   std::vector<LineSet> sets;
   const LevelField main = copperplate_field(g, camera, label, plane_normal(p, camera), p, page_mm_per_px);
-  sets.push_back({copperplate_chains(main, 0), 2.0});
-  if (p.half_level_below > 0) sets.push_back({copperplate_chains(main, 0.5), p.half_level_below});
+  const Image<float> main_gap = level_gap_px(main);
+  sets.push_back({copperplate_chains(main, 0), 2.0, &main_gap, false});
+  if (p.half_level_below > 0) sets.push_back({copperplate_chains(main, 0.5), p.half_level_below, &main_gap, true});
+  LevelField cross;
+  Image<float> cross_gap;
   if (p.cross_below > 0) {
-    const LevelField cross = copperplate_field(g, camera, label, cross_plane_normal(p, camera), p, page_mm_per_px);
-    sets.push_back({copperplate_chains(cross, 0), p.cross_below});
+    cross = copperplate_field(g, camera, label, cross_plane_normal(p, camera), p, page_mm_per_px);
+    cross_gap = level_gap_px(cross);
+    sets.push_back({copperplate_chains(cross, 0), p.cross_below, &cross_gap, false});
   }
+  const double min_gap_px = p.min_gap_mm / page_mm_per_px;
 
   // The label's depth range (depth cutoff and fade).
   float near = std::numeric_limits<float>::infinity(), far = -near;
@@ -596,6 +639,8 @@ Layer copperplate_layer(const GBuffers& g, const Camera& camera, const LightMap&
 
       // The tone and depth rule as a margin per point, >= 0 where the line is drawn.
       std::vector<double> margin(chain.points.size());
+      const double level = chain.strength.empty() ? 0.0 : chain.strength.front();
+      const double gap_factor = set.is_half ? 0.5 : level_rank_factor(static_cast<long long>(std::llround(level)));
       for (std::size_t i = 0; i < chain.points.size(); ++i) {
         const V2& q = chain.points[i];
         const double lit = sample(tone, q);
@@ -603,6 +648,8 @@ Layer copperplate_layer(const GBuffers& g, const Camera& camera, const LightMap&
         if (p.highlight_cutoff > 0) m = std::min(m, p.highlight_cutoff - lit);
         if (p.highlight_cutoff < 0) m = std::min(m, lit + p.highlight_cutoff);
         if (p.depth_cutoff < 1) m = std::min(m, p.depth_cutoff - depth_fraction(q));
+        // The thinning margin in gaps (dimensionless, like the light's), so the cut interpolates alike.
+        if (min_gap_px > 0) m = std::min(m, gap_factor * sample(*set.gap, q) / min_gap_px - 1);
         margin[i] = m;
       }
 

@@ -72,6 +72,11 @@ struct CopperplateParams {  // per interest label
   // so a line does not break into dashes at every ripple of the light; widths read it unblurred. 0..10.
   double tone_blur_mm = 0.6;
   double cross_below = 0.2;
+  // Where lines crowd closer than this on the page (planes seen edge-on, a plane's steep parts in page mode) they
+  // are thinned like an engraver's: level k is drawn only where its local gap 1 / |grad f| times 2^(trailing
+  // zero bits of k, at most 8) reaches min_gap_mm, so every other line ends first, then every fourth...; half
+  // levels count half the gap. Page mm; 0 = never; 0..100.
+  double min_gap_mm = 0.4;
   std::optional<PlaneFamily> cross_family;  // empty: the main normal turned cross_turn_deg about the view
                                             // direction (about camera x when the main normal is the view)
   double cross_turn_deg = 90;               // -180..180
@@ -79,7 +84,7 @@ struct CopperplateParams {  // per interest label
   double fit_tolerance_px = 0.3;  // Bézier fit tolerance, G-buffer px; (0, 20]
   double min_length_px = 6;       // shorter pieces (after the tone cuts) are dropped, G-buffer px; 0..1000
   // Width and shade as for outlines (thesis 6.6.4: "rendered in exactly the same way"), waviness included.
-  OutlineLabelParams line{0.3, true, false, 0.12, 0.6, 1.0, false, 0.35, 1.0, 0, 8};
+  OutlineLabelParams line{0.3, true, false, 0.12, 0.45, 1.0, false, 0.35, 1.0, 0, 8};
   std::uint64_t seed = 1;  // waviness noise: derive_stream(seed, kCopperplateWaveStage, label)
   friend bool operator==(const CopperplateParams&, const CopperplateParams&) = default;
 };
@@ -145,7 +150,7 @@ std::vector<EdgeChain> copperplate_chains_one_plane_at_a_time(const LevelField& 
 // ends are extended along their tangent (at most 2 px) to the label's region polygon (label_region_clip), so they
 // stop on the outline, sub-pixel. Then each line is cut where the tone rule (highlight_cutoff on the blurred
 // light, masked-bilinear at the point; the densification thresholds) or depth_cutoff says, at the interpolated
-// threshold crossing; pieces shorter than min_length_px are dropped; the rest fitted (or kept as polylines),
+// threshold crossing, and thinned where they crowd (min_gap_mm); pieces shorter than min_length_px are dropped; the rest fitted (or kept as polylines),
 // made wavy and styled per node like outlines (darkness = 1 - light at the node; width times the depth fade).
 // Strokes in order: main, half levels, crossing family, each as copperplate_chains orders them.
 // Image px coordinates; page_mm_per_px is the page mm of one image px (page_from_image's x scale). Throws

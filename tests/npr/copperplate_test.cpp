@@ -124,6 +124,7 @@ CopperplateParams plain(PlaneAxis axis, SpacingMode mode, double spacing) {
   p.cross_below = 0;
   p.fit_bezier = false;
   p.min_length_px = 0;
+  p.min_gap_mm = 0;
   return p;
 }
 
@@ -356,6 +357,34 @@ TEST_CASE("copperplate: lines stay inside the label region and end on its outlin
     }
     CHECK(ends > 60);
   }
+}
+
+TEST_CASE("copperplate: crowded lines are thinned, every other level ending first", "[copperplate]") {
+  const int size = 256;
+  const double r = 100, spacing = 8;
+  const GBuffers g = sphere(size, r);
+  const siv::Camera cam = camera_of(size, size);
+  // Planes across the view, world spacing: circles whose radial gap s sqrt(R^2 - rho^2) / rho shrinks at the rim.
+  CopperplateParams p = plain(PlaneAxis::View, SpacingMode::World, spacing);
+  const LightMap light = constant_light(g, 0.5f);
+  const Layer all = siv::copperplate_layer(g, cam, light, 1, p, 0.1, "all");
+  p.min_gap_mm = 0.5;  // 5 px
+  const Layer thinned = siv::copperplate_layer(g, cam, light, 1, p, 0.1, "thinned");
+  REQUIRE(thinned.strokes.size() < all.strokes.size());
+  const V2 centre(size / 2.0, size / 2.0);
+  int odd = 0;
+  for (const siv::Stroke& s : thinned.strokes) {
+    double rho = 0;
+    for (const siv::StrokeNode& n : s.nodes) rho += (n.p - centre).norm() / static_cast<double>(s.nodes.size());
+    const long long k = std::llround(-std::sqrt(r * r - rho * rho) / spacing);
+    const double factor = k % 2 != 0 ? 1 : (k % 4 != 0 ? 2 : 4);
+    odd += k % 2 != 0 ? 1 : 0;
+    for (const siv::StrokeNode& n : s.nodes) {
+      const double q = (n.p - centre).norm();
+      REQUIRE(factor * spacing * std::sqrt(r * r - q * q) / q >= 5 * 0.9);
+    }
+  }
+  CHECK(odd >= 3);
 }
 
 TEST_CASE("copperplate: half levels double the lines in the dark half only", "[copperplate]") {
