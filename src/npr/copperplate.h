@@ -133,8 +133,8 @@ LevelField copperplate_field(const GBuffers& g, const Camera& camera, std::uint8
 // whose four edges are joined, one segment per level the cell crosses (a cell may cross several), vertices
 // linearly interpolated on the cell edges (image px, pixel centres at +0.5), saddles resolved by the cell mean.
 // Segments are linked through their shared edge crossings, stored per edge in a CSR table (an edge crossing
-// levels (min, max] keeps them consecutively), so linking is a lookup, not a search. Chains run with larger f
-// on their left on the page... on the right in y-down image px; open chains start where the field's joined
+// levels (min, max] keeps them consecutively), so linking is a lookup, not a search. Chains run with the side
+// f >= k where label_region_clip keeps its region (on the left as seen on the page); open chains start where the field's joined
 // cells begin; closed ones (closed = true, last point not repeated) at their crossing of least edge id. Every
 // point's `strength` is the chain's level k + level_offset. Sorted by (level, first edge id): the same field
 // gives the same chains. O(pixels + crossings) time and memory, independent of the number of planes as long as
