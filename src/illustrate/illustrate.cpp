@@ -5,6 +5,7 @@
 #include <variant>
 
 #include "drawing/layer_image.h"
+#include "npr/copperplate.h"
 #include "npr/hatching.h"
 #include "npr/shading.h"
 #include "npr/stipple.h"
@@ -110,7 +111,7 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
     report("techniques", static_cast<double>(i + 1) / static_cast<double>(drawn.size()));
   }
 
-  // Line and dot techniques, above every wash: hatching, then stippling, then outlines on top. Each layer's
+  // Line and dot techniques, above every wash: copper plate, hatching, stippling, then outlines on top. Each layer's
   // own image is its strokes stamped at G-buffer resolution.
   const double px_per_pt = (25.4 / 72.0) / page_mm_per_px;
   // A technique's parameter error names the label's key path in the style ("labels.2.stipple.spacing_mm").
@@ -126,6 +127,17 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
     out.techniques.push_back({layer.name, layer_ink_image(layer, camera.width_px, camera.height_px, px_per_pt)});
     out.drawing.layers.push_back(std::move(layer));
   };
+  for (const int label : drawn) {
+    const LabelStyle ls = style.label_style(label);
+    if (!ls.copperplate) continue;
+    CopperplateParams p = *ls.copperplate;
+    p.seed = style.seed;
+    add_line_layer(for_label(label, [&] {
+      return copperplate_layer(out.gbuffers, camera, out.light, static_cast<std::uint8_t>(label), p, page_mm_per_px,
+                               layer_name(style, segmentation, label, "copperplate"));
+    }));
+  }
+  report("copper plate", 1);
   for (const int label : drawn) {
     const LabelStyle ls = style.label_style(label);
     if (!ls.hatching) continue;

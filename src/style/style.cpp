@@ -224,6 +224,14 @@ json hatching_json(const HatchingParams& p) {
           {"cross_below", p.cross_below}};
 }
 
+json plane_family_json(const PlaneFamily& f) {
+  const char* axis = f.axis == PlaneAxis::X ? "x" : f.axis == PlaneAxis::Y ? "y" : f.axis == PlaneAxis::Z ? "z" : "view";
+  return {{"axis", axis},
+          {"tilt_deg", f.tilt_deg},
+          {"azimuth_deg", f.azimuth_deg},
+          {"rotation_wxyz", {f.rotation.w(), f.rotation.x(), f.rotation.y(), f.rotation.z()}}};
+}
+
 json stipple_json(const StippleParams& p) {
   return {{"spacing_mm", p.spacing_mm},         {"tone_high", p.tone_high},         {"tone_low", p.tone_low},
           {"radius_pt", p.radius_pt},           {"radius_from_tone", p.radius_from_tone},
@@ -231,15 +239,12 @@ json stipple_json(const StippleParams& p) {
           {"relaxation_iterations", p.relaxation_iterations}};
 }
 
-std::optional<OutlineLabelParams> read_outline_technique(const Reader& r, const json& v, const std::string& path) {
-  if (v.is_boolean()) {
-    if (!v.get<bool>()) return std::nullopt;
-    r.fail(path, "must be an object of parameters or false, found true (write {} for the default parameters)");
-  }
-  if (!v.is_object()) r.fail(path, std::string("must be an object of parameters or false, found ") + Reader::type_name(v));
+// A line style (outlines, and the copper-plate lines' "line"), missing keys taking `p`'s values.
+std::optional<OutlineLabelParams> read_outline_technique(const Reader& r, const json& v, const std::string& path,
+                                                         OutlineLabelParams p = {}) {
+  if (!is_technique_object(r, v, path)) return std::nullopt;
   r.only_keys(v, path, {"width_pt", "width_from_light", "width_from_depth", "width_min_pt", "width_max_pt", "shade",
                         "shade_from_light", "shade_min", "shade_max", "wave_amplitude_mm", "wave_length_mm"});
-  OutlineLabelParams p;
   r.read_number(v, path, "width_pt", p.width_pt);
   r.read_number(v, path, "width_min_pt", p.width_min_pt);
   r.read_number(v, path, "width_max_pt", p.width_max_pt);
@@ -252,6 +257,64 @@ std::optional<OutlineLabelParams> read_outline_technique(const Reader& r, const 
   if (const json* b = Reader::optional(v, "width_from_depth")) p.width_from_depth = r.boolean(*b, path + ".width_from_depth");
   if (const json* b = Reader::optional(v, "shade_from_light")) p.shade_from_light = r.boolean(*b, path + ".shade_from_light");
   check_outline_params(p, r.file, path);
+  return p;
+}
+
+PlaneFamily read_plane_family(const Reader& r, const json& v, const std::string& path) {
+  r.expect_object(v, path);
+  r.only_keys(v, path, {"axis", "tilt_deg", "azimuth_deg", "rotation_wxyz"});
+  PlaneFamily f;
+  if (const json* a = Reader::optional(v, "axis"))
+    f.axis = r.name<PlaneAxis>(*a, path + ".axis",
+                               [](std::string_view n) -> std::optional<PlaneAxis> {
+                                 if (n == "x") return PlaneAxis::X;
+                                 if (n == "y") return PlaneAxis::Y;
+                                 if (n == "z") return PlaneAxis::Z;
+                                 if (n == "view") return PlaneAxis::View;
+                                 return std::nullopt;
+                               },
+                               {"x", "y", "z", "view"});
+  r.read_number(v, path, "tilt_deg", f.tilt_deg);
+  r.read_number(v, path, "azimuth_deg", f.azimuth_deg);
+  if (const json* q = Reader::optional(v, "rotation_wxyz")) {
+    const auto wxyz = r.numbers<4>(*q, path + ".rotation_wxyz");
+    f.rotation = Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
+    if (std::abs(f.rotation.norm() - 1) > 1e-6)
+      r.fail(path + ".rotation_wxyz", "must be a unit quaternion (w, x, y, z), its length is " + std::to_string(f.rotation.norm()));
+  }
+  return f;
+}
+
+std::optional<CopperplateParams> read_copperplate_technique(const Reader& r, const json& v, const std::string& path) {
+  if (!is_technique_object(r, v, path)) return std::nullopt;
+  r.only_keys(v, path, {"family", "spacing_mode", "spacing_mm", "phase", "depth_jump_px", "highlight_cutoff",
+                        "depth_cutoff", "depth_fade", "half_level_below", "tone_blur_mm", "cross_below", "min_gap_mm",
+                        "cross_family", "cross_turn_deg", "fit_bezier", "fit_tolerance_px", "min_length_px", "line"});
+  CopperplateParams p;
+  if (const json* f = Reader::optional(v, "family")) p.family = read_plane_family(r, *f, path + ".family");
+  if (const json* m = Reader::optional(v, "spacing_mode"))
+    p.spacing_mode = r.name<SpacingMode>(*m, path + ".spacing_mode",
+                                         [](std::string_view n) -> std::optional<SpacingMode> {
+                                           if (n == "world") return SpacingMode::World;
+                                           if (n == "page") return SpacingMode::Page;
+                                           return std::nullopt;
+                                         },
+                                         {"world", "page"});
+  for (const auto& [key, field] : std::initializer_list<std::pair<const char*, double*>>{
+           {"spacing_mm", &p.spacing_mm}, {"phase", &p.phase}, {"depth_jump_px", &p.depth_jump_px},
+           {"highlight_cutoff", &p.highlight_cutoff}, {"depth_cutoff", &p.depth_cutoff}, {"depth_fade", &p.depth_fade},
+           {"half_level_below", &p.half_level_below}, {"tone_blur_mm", &p.tone_blur_mm}, {"cross_below", &p.cross_below},
+           {"min_gap_mm", &p.min_gap_mm}, {"cross_turn_deg", &p.cross_turn_deg}, {"fit_tolerance_px", &p.fit_tolerance_px},
+           {"min_length_px", &p.min_length_px}})
+    r.read_number(v, path, key, *field);
+  if (const json* f = Reader::optional(v, "cross_family"); f && !f->is_null())
+    p.cross_family = read_plane_family(r, *f, path + ".cross_family");
+  if (const json* b = Reader::optional(v, "fit_bezier")) p.fit_bezier = r.boolean(*b, path + ".fit_bezier");
+  if (const json* l = Reader::optional(v, "line")) {
+    if (!l->is_object()) r.fail(path + ".line", std::string("must be an object of line parameters, found ") + Reader::type_name(*l));
+    p.line = *read_outline_technique(r, *l, path + ".line", p.line);
+  }
+  check_copperplate_params(p, r.file, path);
   return p;
 }
 
@@ -307,6 +370,27 @@ json outline_label_json(const OutlineLabelParams& p) {
           {"wave_amplitude_mm", p.wave_amplitude_mm}, {"wave_length_mm", p.wave_length_mm}};
 }
 
+json copperplate_json(const CopperplateParams& p) {
+  return {{"family", plane_family_json(p.family)},
+          {"spacing_mode", p.spacing_mode == SpacingMode::World ? "world" : "page"},
+          {"spacing_mm", p.spacing_mm},
+          {"phase", p.phase},
+          {"depth_jump_px", p.depth_jump_px},
+          {"highlight_cutoff", p.highlight_cutoff},
+          {"depth_cutoff", p.depth_cutoff},
+          {"depth_fade", p.depth_fade},
+          {"half_level_below", p.half_level_below},
+          {"tone_blur_mm", p.tone_blur_mm},
+          {"cross_below", p.cross_below},
+          {"min_gap_mm", p.min_gap_mm},
+          {"cross_family", p.cross_family ? plane_family_json(*p.cross_family) : json(nullptr)},
+          {"cross_turn_deg", p.cross_turn_deg},
+          {"fit_bezier", p.fit_bezier},
+          {"fit_tolerance_px", p.fit_tolerance_px},
+          {"min_length_px", p.min_length_px},
+          {"line", outline_label_json(p.line)}};
+}
+
 std::string read_label_name(const Reader& r, const json& v, const std::string& path) {
   const std::string name = r.string(v, path);
   if (name.empty()) r.fail(path, "a label name must not be empty (leave the key out for \"label N\")");
@@ -320,9 +404,9 @@ std::string read_label_name(const Reader& r, const json& v, const std::string& p
 LabelStyle read_label(const Reader& r, const json& v, const std::string& path, bool is_default) {
   r.expect_object(v, path);
   if (is_default)
-    r.only_keys(v, path, {"draw", "shading", "outline", "hatching", "stipple"});
+    r.only_keys(v, path, {"draw", "shading", "outline", "copperplate", "hatching", "stipple"});
   else
-    r.only_keys(v, path, {"name", "draw", "shading", "outline", "hatching", "stipple"});
+    r.only_keys(v, path, {"name", "draw", "shading", "outline", "copperplate", "hatching", "stipple"});
   LabelStyle l;
   if (const json* n = Reader::optional(v, "name")) l.name = read_label_name(r, *n, path + ".name");
   if (const json* d = Reader::optional(v, "draw")) l.draw = r.boolean(*d, path + ".draw");
@@ -334,6 +418,10 @@ LabelStyle read_label(const Reader& r, const json& v, const std::string& path, b
     l.outline = read_outline_technique(r, *t, path + ".outline");
   else
     l.inherits_outline = !is_default;
+  if (const json* t = Reader::optional(v, "copperplate"))
+    l.copperplate = read_copperplate_technique(r, *t, path + ".copperplate");
+  else
+    l.inherits_copperplate = !is_default;
   if (const json* t = Reader::optional(v, "hatching"))
     l.hatching = read_hatching_technique(r, *t, path + ".hatching");
   else
@@ -372,6 +460,8 @@ json label_json(const LabelStyle& l, bool is_default) {
   if (is_default || !l.inherits_shading)
     j["shading"] = l.shading ? json{{"threshold", l.shading->threshold}} : json(false);
   if (is_default || !l.inherits_outline) j["outline"] = l.outline ? outline_label_json(*l.outline) : json(false);
+  if (is_default || !l.inherits_copperplate)
+    j["copperplate"] = l.copperplate ? copperplate_json(*l.copperplate) : json(false);
   if (is_default || !l.inherits_hatching) j["hatching"] = l.hatching ? hatching_json(*l.hatching) : json(false);
   if (is_default || !l.inherits_stipple) j["stipple"] = l.stipple ? stipple_json(*l.stipple) : json(false);
   return j;
@@ -406,10 +496,11 @@ LabelStyle Style::label_style(int label) const {
   } else {
     if (!default_label) return off;
     s.draw = default_label->draw;
-    s.inherits_shading = s.inherits_outline = s.inherits_hatching = s.inherits_stipple = true;
+    s.inherits_shading = s.inherits_outline = s.inherits_copperplate = s.inherits_hatching = s.inherits_stipple = true;
   }
   merge(s, &LabelStyle::shading, &LabelStyle::inherits_shading);
   merge(s, &LabelStyle::outline, &LabelStyle::inherits_outline);
+  merge(s, &LabelStyle::copperplate, &LabelStyle::inherits_copperplate);
   merge(s, &LabelStyle::hatching, &LabelStyle::inherits_hatching);
   merge(s, &LabelStyle::stipple, &LabelStyle::inherits_stipple);
   return s;

@@ -18,6 +18,7 @@
 #include "gbuffer/gradient.h"
 #include "gbuffer/raycast.h"
 #include "light/light_map.h"
+#include "npr/copperplate.h"
 #include "npr/hatching.h"
 #include "npr/outline.h"
 #include "npr/shading.h"
@@ -55,13 +56,16 @@ struct LabelStyle {
   bool inherits_shading = false;  // "labels.N" only: "shading" was absent, take the default's
   std::optional<OutlineLabelParams> outline;
   bool inherits_outline = false;  // "labels.N" only: "outline" was absent, take the default's
+  std::optional<CopperplateParams> copperplate;  // its seed is not read from the file: illustrate() sets Style::seed
+  bool inherits_copperplate = false;
   std::optional<HatchingParams> hatching;  // its seed is not read from the file: illustrate() sets Style::seed
   bool inherits_hatching = false;
   std::optional<StippleParams> stipple;    // likewise
   bool inherits_stipple = false;
   // Meaningful on label_style()'s result.
   bool is_drawn() const {
-    return draw && (shading.has_value() || outline.has_value() || hatching.has_value() || stipple.has_value());
+    return draw && (shading.has_value() || outline.has_value() || copperplate.has_value() || hatching.has_value() ||
+                    stipple.has_value());
   }
   friend bool operator==(const LabelStyle&, const LabelStyle&) = default;
 };

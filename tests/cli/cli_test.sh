@@ -204,12 +204,16 @@ for f in edges_silhouette edges_depth edges_normal edges_combined; do
   check "dump-buffers writes $f.png" test -s "$tmp/lines/$f.png"
 done
 
-for preset in hatching stipple; do
+for preset in hatching stipple copperplate; do
   run render --session "$tmp/demo/cranium.session.json" --style $preset --size 256 -o "$tmp/$preset.pdf" --dump-buffers "$tmp/$preset" -q
   check "render with the $preset preset exits 0" rc_is 0
   check "dump-buffers writes the skull's $preset image" test -s "$tmp/$preset/skull_$preset.png"
 done
-check "the hatching drawing has strokes" out_has "strokes"
+check "the copper-plate drawing has strokes" out_has "strokes"
+run render --session "$tmp/demo/cranium.session.json" --style engraving --size 256 -o "$tmp/engraving.svg" -q
+check "render with the engraving preset exits 0" rc_is 0
+check "the engraving SVG has copper-plate and outline layers" grep -q 'skull/copperplate' "$tmp/engraving.svg"
+check "the engraving SVG has an outline layer" grep -q 'skull/outline' "$tmp/engraving.svg"
 printf '{"format": "siv-style", "labels": {"1": {"stipple": {"spacing_mm": 0.00001}}}}' >"$tmp/finestipple.json"
 run render --session "$tmp/demo/cranium.session.json" --style "$tmp/finestipple.json" --size 256 -o "$tmp/fine.png"
 check "too fine a stipple spacing exits 2" rc_is 2

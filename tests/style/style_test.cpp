@@ -50,7 +50,7 @@ LabelStyle make_label(std::string name, bool draw, std::optional<ShadingLabelPar
   l.shading = shading;
   l.inherits_shading = inherits_shading;
   l.outline = outline;
-  l.inherits_outline = l.inherits_hatching = l.inherits_stipple = inherits_outline;
+  l.inherits_outline = l.inherits_copperplate = l.inherits_hatching = l.inherits_stipple = inherits_outline;
   return l;
 }
 
@@ -606,10 +606,21 @@ TEST_CASE("The presets README documents every key of the style format", "[style]
   const std::string readme = read_text_file(presets_dir() / "README.md");
   Style s;
   s.default_label = LabelStyle{};
-  s.labels[1] = make_label("skull", true, ShadingLabelParams{}, false, std::nullopt, false);
+  s.labels[1] = make_label("skull", true, ShadingLabelParams{}, false, OutlineLabelParams{}, false);
+  s.labels[1].copperplate = CopperplateParams{};
+  s.labels[1].copperplate->cross_family = PlaneFamily{};
+  s.labels[1].hatching = HatchingParams{};
+  s.labels[1].stipple = StippleParams{};
+  s.labels[1].inherits_copperplate = s.labels[1].inherits_hatching = s.labels[1].inherits_stipple = false;
   std::set<std::string> paths;
   key_paths(style_to_json(s), "", paths);
   CHECK(paths.count("labels.N.shading.threshold") == 1);
+  CHECK(paths.count("labels.N.outline.width_pt") == 1);
+  CHECK(paths.count("labels.N.copperplate.family.axis") == 1);
+  CHECK(paths.count("labels.N.copperplate.cross_family.axis") == 1);
+  CHECK(paths.count("labels.N.copperplate.line.width_pt") == 1);
+  CHECK(paths.count("labels.N.hatching.cross_below") == 1);
+  CHECK(paths.count("labels.N.stipple.relaxation_iterations") == 1);
   for (const std::string& p : paths) {
     INFO("key " << p);
     CHECK(readme.find("`" + p + "`") != std::string::npos);
@@ -675,4 +686,40 @@ TEST_CASE("Hatching and stippling settings read, merge and round-trip, and their
   check_names(with("labels.1.stipple", true), "labels.1.stipple");
   check_names(with("seed", -1), "seed");
   check_names(with("seed", 0.5), "seed");
+}
+
+TEST_CASE("Copper-plate settings read, merge and round-trip, and their errors name the key", "[style]") {
+  const json j = json::parse(R"({"format": "siv-style",
+    "labels": {"default": {"copperplate": {"family": {"axis": "x", "tilt_deg": 30}, "spacing_mode": "world",
+                                           "spacing_mm": 2, "line": {"width_pt": 0.5, "wave_amplitude_mm": 0.1}}},
+               "2": {"copperplate": {"cross_family": {"axis": "view", "rotation_wxyz": [0.7071067811865476, 0, 0.7071067811865476, 0]}}},
+               "3": {"copperplate": false, "outline": {}}}})");
+  const Style s = parse_style(j);
+  REQUIRE(s.label_style(1).copperplate);
+  const CopperplateParams c = *s.label_style(1).copperplate;
+  CHECK(c.family.axis == PlaneAxis::X);
+  CHECK(c.family.tilt_deg == 30);
+  CHECK(c.family.azimuth_deg == 90);  // the default
+  CHECK(c.spacing_mode == SpacingMode::World);
+  CHECK(c.spacing_mm == 2);
+  CHECK(c.line.width_pt == 0.5);
+  CHECK(c.line.wave_amplitude_mm == 0.1);
+  CHECK(c.line.width_from_light);  // the copper-plate line's own default, not the outline's
+  CHECK(c.line.width_max_pt == CopperplateParams{}.line.width_max_pt);
+  REQUIRE(s.label_style(2).copperplate);  // its own entry replaces the default's whole
+  CHECK(s.label_style(2).copperplate->family.axis == PlaneAxis::Z);
+  REQUIRE(s.label_style(2).copperplate->cross_family);
+  CHECK(s.label_style(2).copperplate->cross_family->axis == PlaneAxis::View);
+  CHECK_FALSE(s.label_style(3).copperplate);
+  CHECK(s.label_style(3).is_drawn());
+  CHECK(parse_style(style_to_json(s)) == s);
+
+  check_names(with("labels.1.copperplate.family.axis", "w"), "labels.1.copperplate.family.axis");
+  check_names(with("labels.1.copperplate.family.rotation_wxyz", json::array({1, 1, 0, 0})),
+              "labels.1.copperplate.family.rotation_wxyz");
+  check_names(with("labels.1.copperplate.spacing_mm", 0), "labels.1.copperplate.spacing_mm");
+  check_names(with("labels.1.copperplate.spacing_mode", "screen"), "labels.1.copperplate.spacing_mode");
+  check_names(with("labels.1.copperplate.line.width_pt", -1), "labels.1.copperplate.line.width_pt");
+  check_names(with("labels.1.copperplate.line", 1), "labels.1.copperplate.line");
+  check_names(with("labels.1.copperplate.highlight_cutoff", 2), "labels.1.copperplate.highlight_cutoff");
 }
