@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The README's pictures (share/doc/*.png), remade from the sample CT with the commands a user would type:
+# the demo's anterior view in each preset, and a cut-away head (the skull and the soft tissue inside it, both
+# grown with a clipping plane through the midline) seen from the right in the two example styles.
+# Usage: tools/make_figures.sh [DPI]   (default 140; needs build/ and share/sample/cranium.nrrd, see setup.sh)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+dpi=${1:-140}
+siv=build/cli/siv
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# A style file at the README's resolution: the preset or example with page.raster_dpi replaced.
+at_dpi() { python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); s.setdefault("page",{})["raster_dpi"]=float(sys.argv[2]); print(json.dumps(s))' "$1" "$dpi"; }
+
+"$siv" demo "$work/demo" -q >/dev/null
+for preset in default outline copperplate engraving hatching stipple wash-hatching; do
+  at_dpi "share/presets/$preset.json" >"$work/$preset.json"
+  out=share/doc/cranium-$preset.png
+  [ "$preset" = default ] && out=share/doc/cranium-demo.png
+  "$siv" render --session "$work/demo/cranium.session.json" --style "$work/$preset.json" -o "$out" -f -q
+  echo "wrote $out"
+done
+
+# The cut-away: keep the patient's left half (voxel x >= 128) of the skull and of the soft tissue inside it.
+"$siv" segment share/sample/cranium.nrrd --clip=-1,0,0,-128 \
+  --segment skull --label 1 --range 300,3100 --grow 192,128,54 \
+  --segment "soft tissue" --label 2 --tolerance 15 --grow 150,100,54 \
+  -o "$work/cutaway.seg.nrrd" --session "$work/cutaway.session.json" >/dev/null
+for example in cutaway-engraving cutaway-stipple-hatching; do
+  at_dpi "share/examples/$example.json" >"$work/$example.json"
+  "$siv" render --session "$work/cutaway.session.json" --style "$work/$example.json" --view right \
+    -o "share/doc/$example.png" -f -q
+  echo "wrote share/doc/$example.png"
+done
