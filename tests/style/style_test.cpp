@@ -723,3 +723,17 @@ TEST_CASE("Copper-plate settings read, merge and round-trip, and their errors na
   check_names(with("labels.1.copperplate.line", 1), "labels.1.copperplate.line");
   check_names(with("labels.1.copperplate.highlight_cutoff", 2), "labels.1.copperplate.highlight_cutoff");
 }
+
+TEST_CASE("Every preset and example style reads, draws something and round-trips", "[style]") {
+  std::vector<std::filesystem::path> files;
+  for (const std::string& name : preset_names({presets_dir()})) files.push_back(presets_dir() / (name + ".json"));
+  for (const auto& entry : std::filesystem::directory_iterator(presets_dir().parent_path() / "examples"))
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  CHECK(files.size() >= 9);
+  for (const std::filesystem::path& file : files) {
+    INFO("style " << file.string());
+    const Style s = read_style(file);
+    CHECK(!s.drawn_labels(2).empty());
+    CHECK(parse_style(style_to_json(s)) == s);
+  }
+}
