@@ -9,6 +9,8 @@ add_executable(siv
   progress.cpp
   buffer_dump.cpp
   render_command.cpp
+  render_inputs.cpp
+  gallery_command.cpp
 )
 target_include_directories(siv PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(siv PRIVATE siv_core siv_render siv_warnings CLI11::CLI11)

@@ -14,5 +14,6 @@ void add_info_command(CLI::App& app, Action& action);
 void add_convert_command(CLI::App& app, Action& action);
 void add_segment_command(CLI::App& app, Action& action);
 void add_render_command(CLI::App& app, Action& action);  // render and demo
+void add_gallery_command(CLI::App& app, Action& action);
 
 }  // namespace siv::cli

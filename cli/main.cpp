@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   siv::cli::add_convert_command(app, action);
   siv::cli::add_segment_command(app, action);
   siv::cli::add_render_command(app, action);
+  siv::cli::add_gallery_command(app, action);
 
   try {
     app.parse(argc, argv);

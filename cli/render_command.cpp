@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "buffer_dump.h"
+#include "render_inputs.h"
 #include "cli_files.h"
 #include "commands.h"
 #include "core/error.h"
@@ -22,33 +23,11 @@ namespace siv::cli {
 namespace {
 
 struct RenderArgs {
-  std::string volume, segmentation, session, style, camera, view, dump_dir, save_camera;
+  InputArgs inputs;
+  std::string dump_dir, save_camera;
   std::vector<std::string> outputs;
-  int size_px = 0;
-  bool perspective = false, quiet = false, force = false;
-  VolumeInputOptions input;
+  bool quiet = false, force = false;
 };
-
-Style load_style(const std::string& name_or_path) { return read_style(resolve_style_path(name_or_path, preset_dirs())); }
-
-// The outputs' formats, refusing unknown extensions and (without --force) existing files before any work.
-void check_outputs(const std::vector<std::string>& outputs, bool force) {
-  if (outputs.empty()) throw InputError("", "-o", "name at least one output (e.g. -o skull.pdf); .png .pdf .svg .ps .eps");
-  for (const std::string& o : outputs) {
-    if (!render::format_from_path(o))
-      throw InputError(o, "-o", "unknown output format; SIV writes .png, .pdf, .svg, .ps and .eps");
-    refuse_overwrite(o, force);
-  }
-}
-
-void write_outputs(const Drawing& drawing, const Style& style, const std::vector<std::string>& outputs) {
-  render::RenderOptions options;
-  options.png_dpi = style.page.raster_dpi;
-  for (const std::string& o : outputs) {
-    render::write_drawing(drawing, o, options);
-    std::cout << "wrote " << o << "\n";
-  }
-}
 
 // Renders and reports; shared by render and demo.
 Illustration run_pipeline(const Volume& volume, const Segmentation& seg, const Camera& camera, const Style& style, bool quiet) {
@@ -65,54 +44,12 @@ Illustration run_pipeline(const Volume& volume, const Segmentation& seg, const C
 
 int run_render(const RenderArgs& a) {
   check_outputs(a.outputs, a.force);
-  if (!a.camera.empty() && !a.view.empty()) throw InputError("", "--view", "give --camera or --view, not both");
-
-  // The session first; flags given beside it override.
-  Session session;
-  if (!a.session.empty()) session = read_session(a.session);
-  const std::filesystem::path volume_path = !a.volume.empty() ? std::filesystem::path(a.volume) : session.volume;
-  const std::filesystem::path seg_path = !a.segmentation.empty() ? std::filesystem::path(a.segmentation) : session.segmentation;
-  if (volume_path.empty()) throw InputError("", "--volume", "name the volume (or give --session with a session that does)");
-  if (seg_path.empty()) throw InputError("", "--segmentation", "name the segmentation (.seg.nrrd or a labelmap), or give --session");
-
-  Style style;
-  if (!a.style.empty()) style = load_style(a.style);
-  else if (session.style.is_object()) style = parse_style(session.style, a.session);
-  else if (session.style.is_string()) style = load_style(session.style.get<std::string>());
-  else style = load_style("default");
-  if (a.size_px) {
-    if (a.size_px < 16 || a.size_px > 16384) throw InputError("", "--size", "must lie in 16..16384");
-    style.gbuffer.size_px = a.size_px;
-  }
-
-  const Volume volume = read_volume(volume_path, make_read_params(a.input));
-  const Segmentation seg = read_segmentation_file(seg_path, volume);
-
-  Camera camera;
-  if (!a.camera.empty()) {
-    camera = read_camera(a.camera);
-  } else if (!a.view.empty()) {
-    const auto view = view_from_name(a.view);
-    if (!view) throw InputError("", "--view", "unknown view \"" + a.view + "\" (anterior, posterior, left, right, superior, inferior)");
-    camera = default_camera(volume, seg, style, *view);
-  } else if (session.camera.is_object()) {
-    camera = camera_from_json(session.camera, a.session, "camera");
-  } else {
-    camera = default_camera(volume, seg, style);
-  }
-  if (a.size_px && (!a.camera.empty() || session.camera.is_object())) {
-    // Keep the given camera's aspect; its longer side becomes --size.
-    const double s = static_cast<double>(a.size_px) / std::max(camera.width_px, camera.height_px);
-    camera.width_px = std::max(1, static_cast<int>(std::lround(camera.width_px * s)));
-    camera.height_px = std::max(1, static_cast<int>(std::lround(camera.height_px * s)));
-  }
-  if (a.perspective && camera.projection == Projection::Orthographic) {
-    // Keep the framing: the look-at plane shows the same extent, seen from far enough back.
-    camera.projection = Projection::Perspective;
-    camera.distance_mm = 0.5 * camera.extent_mm / std::tan(0.5 * camera.fov_deg * 3.14159265358979323846 / 180);
-  }
   if (!a.save_camera.empty()) refuse_overwrite(a.save_camera, a.force);
-
+  const RenderInputs in = load_render_inputs(a.inputs);
+  const Volume& volume = in.volume;
+  const Segmentation& seg = in.segmentation;
+  const Style& style = in.style;
+  const Camera& camera = in.camera;
   const Illustration ill = run_pipeline(volume, seg, camera, style, a.quiet);
   write_outputs(ill.drawing, style, a.outputs);
   if (!a.dump_dir.empty())
@@ -197,20 +134,12 @@ int run_demo(const DemoArgs& a) {
 void add_render_command(CLI::App& app, Action& action) {
   auto a = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "Render an illustration of a segmented volume to PNG, PDF, SVG, PS or EPS");
-  cmd->add_option("--volume", a->volume, "The scanned volume (default: the session's)");
-  cmd->add_option("--segmentation", a->segmentation, "Its segmentation, .seg.nrrd or a labelmap (default: the session's)");
-  cmd->add_option("--session", a->session, "Take volume, segmentation, camera and style from this session file");
-  cmd->add_option("--style", a->style, "Style file, or a preset's name (default, ...); default: the session's, else 'default'");
-  cmd->add_option("--camera", a->camera, "Camera file (JSON); default: the session's, else framing the drawn segments");
-  cmd->add_option("--view", a->view, "Frame the drawn segments from a named view: anterior, posterior, left, right, superior, inferior");
-  cmd->add_flag("--perspective", a->perspective, "Perspective projection (default orthographic)");
-  cmd->add_option("--size", a->size_px, "G-buffer size: its longer side in pixels (default: the style's)");
+  add_input_options(*cmd, a->inputs);
   cmd->add_option("-o,--output", a->outputs, "Output file(s): .png .pdf .svg .ps .eps (repeat for several, one pass)");
   cmd->add_option("--dump-buffers", a->dump_dir, "Also write the intermediate images (depth, normals, labels, light, ...) as PNG here");
   cmd->add_option("--save-camera", a->save_camera, "Also write the camera used as JSON");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress bar");
   cmd->add_flag("-f,--force", a->force, "Overwrite existing output files");
-  add_volume_input_options(*cmd, a->input);
   cmd->footer(
       "Examples:\n"
       "  siv render --volume share/sample/cranium.nrrd --segmentation head.seg.nrrd -o head.pdf -o head.png\n"

@@ -200,6 +200,17 @@ void paint_layer(cairo_t* cr, const Drawing& d, std::size_t index, const RenderO
     add_outline(cr, disc);
   }
   batch.flush();
+  // Texts in the toy API's sans-serif face (captions only; Cairo embeds the font in vector files).
+  for (const Text& t : layer.texts) {
+    const double g = grey_of(d, t.shade);
+    cairo_set_source_rgb(cr, g, g, g);
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, t.size_pt);
+    const Eigen::Vector2d at = pt_from_image.apply(t.origin);
+    cairo_move_to(cr, at.x(), at.y());
+    cairo_show_text(cr, t.utf8.c_str());
+    cairo_new_path(cr);
+  }
   check_context(cr, "layer '" + layer.name + "'");
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -43,6 +44,14 @@ std::vector<std::byte> render_drawing(const Drawing& drawing, Format format, con
 // Renders and writes atomically (a temporary beside `path`, renamed on success). The format is taken from
 // the extension. Throws siv::IoError if writing fails, siv::InputError for an unknown extension.
 void write_drawing(const Drawing& drawing, const std::filesystem::path& path, const RenderOptions& options = {});
+
+// The drawing painted as the PNG would be, kept in memory: 8-bit grey, row-major, top row first (for
+// comparing pictures: galleries, tests). Throws like render_drawing.
+struct GreyImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> grey;
+};
+GreyImage render_grey(const Drawing& drawing, const RenderOptions& options = {});
 
 // The pixel size of the PNG of a drawing: round(page in inches * dpi), at least 1.
 struct PixelSize {

@@ -22,6 +22,7 @@ add_library(siv_core STATIC
   drawing/drawing.cpp
   drawing/drawing_dump.cpp
   drawing/layer_image.cpp
+  drawing/compose.cpp
   io/itksnap_labels.cpp
   io/seg_nrrd.cpp
   segment/edit_history.cpp
@@ -44,6 +45,7 @@ add_library(siv_core STATIC
   npr/copperplate.cpp
   style/style.cpp
   illustrate/illustrate.cpp
+  illustrate/gallery.cpp
   lines/edge_chain.cpp
   lines/canny.cpp
   lines/hausdorff.cpp

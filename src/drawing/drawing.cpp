@@ -124,19 +124,29 @@ void validate(const Drawing& d, const std::filesystem::path& source) {
       c.positive(layer.dots[di].radius_pt, df + ".radius_pt");
       c.unit(layer.dots[di].shade, df + ".shade");
     }
+    for (std::size_t ti = 0; ti < layer.texts.size(); ++ti) {
+      const std::string tf = lf + ".texts." + std::to_string(ti);
+      c.point(layer.texts[ti].origin, tf + ".origin");
+      c.positive(layer.texts[ti].size_pt, tf + ".size_pt");
+      c.unit(layer.texts[ti].shade, tf + ".shade");
+      for (unsigned char ch : layer.texts[ti].utf8)
+        if (ch < 0x20 || ch == 0x7f) c.fail(tf + ".utf8", "holds a control character (one line per text)");
+    }
   }
 }
 
 std::string to_string(const Drawing& d) {
-  std::size_t strokes = 0, dots = 0, rasters = 0;
+  std::size_t strokes = 0, dots = 0, rasters = 0, texts = 0;
   for (const auto& l : d.layers) {
     strokes += l.strokes.size();
     dots += l.dots.size();
+    texts += l.texts.size();
     rasters += l.raster ? 1 : 0;
   }
   std::ostringstream s;
   s << "Drawing " << d.width_mm << " x " << d.height_mm << " mm, " << d.layers.size() << " layers, " << strokes
     << " strokes, " << dots << " dots, " << rasters << " raster" << (rasters == 1 ? "" : "s");
+  if (texts) s << ", " << texts << " text" << (texts == 1 ? "" : "s");
   return s.str();
 }
 
@@ -229,6 +239,14 @@ std::optional<std::string> first_difference(const Drawing& a, const Drawing& b, 
       c.near(la.dots[di].centre, lb.dots[di].centre, df + ".centre");
       c.near(la.dots[di].radius_pt, lb.dots[di].radius_pt, df + ".radius_pt");
       c.near(la.dots[di].shade, lb.dots[di].shade, df + ".shade");
+    }
+    if (!c.sizes(la.texts.size(), lb.texts.size(), lf + ".texts")) break;
+    for (std::size_t ti = 0; ti < la.texts.size() && !c.diff; ++ti) {
+      const std::string tf = lf + ".texts." + std::to_string(ti);
+      c.near(la.texts[ti].origin, lb.texts[ti].origin, tf + ".origin");
+      c.near(la.texts[ti].size_pt, lb.texts[ti].size_pt, tf + ".size_pt");
+      c.near(la.texts[ti].shade, lb.texts[ti].shade, tf + ".shade");
+      c.same(la.texts[ti].utf8 == lb.texts[ti].utf8, tf + ".utf8", "differs");
     }
   }
   return c.diff;

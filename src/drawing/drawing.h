@@ -106,12 +106,23 @@ struct Raster {
   friend bool operator==(const Raster&, const Raster&) = default;
 };
 
-// A named layer ("skull/outline"). Painted in this order: raster, strokes (first to last), dots.
+// One line of text (a contact sheet's captions), in the backend's plain sans-serif face, starting at its
+// baseline origin. Not for illustrations: fonts differ between machines, so no golden file holds text.
+struct Text {
+  Eigen::Vector2d origin{0, 0};  // image px, the left end of the baseline
+  double size_pt = 8;            // font size on the page, pt; > 0
+  double shade = 1;              // ink 0..1
+  std::string utf8;              // one line: any UTF-8 but no control characters
+  friend bool operator==(const Text&, const Text&) = default;
+};
+
+// A named layer ("skull/outline"). Painted in this order: raster, strokes (first to last), dots, texts.
 struct Layer {
   std::string name;  // non-empty; any UTF-8 but no control characters
   std::optional<Raster> raster;
   std::vector<Stroke> strokes;
   std::vector<Dot> dots;
+  std::vector<Text> texts;
   friend bool operator==(const Layer&, const Layer&) = default;
 };
 

@@ -13,6 +13,7 @@
 //   stroke polyline|bezier N           then the nodes "node X Y WIDTH_PT SHADE", with "ctrl X1 Y1 X2 Y2" between
 //                                      consecutive nodes of a bezier stroke
 //   dot X Y RADIUS_PT SHADE
+//   text X Y SIZE_PT SHADE "TEXT"      (escaped like layer names)
 //   end
 #include <charconv>
 #include <cmath>
@@ -117,6 +118,11 @@ std::string dump_drawing(const Drawing& d) {
       out += "dot";
       put(out, {dot.centre.x(), dot.centre.y(), dot.radius_pt, dot.shade});
       out += '\n';
+    }
+    for (const Text& t : layer.texts) {
+      out += "text";
+      put(out, {t.origin.x(), t.origin.y(), t.size_pt, t.shade});
+      out += ' ' + quoted(t.utf8) + '\n';
     }
   }
   out += "end\n";
@@ -353,9 +359,14 @@ Drawing parse_drawing_dump(std::string_view text, const std::filesystem::path& s
         in.fail("a clip must follow its raster, once");
       l.raster->clip = read_clip(in);
     } else if (k == "stroke") {
-      if (!d.layers.back().dots.empty()) in.fail("strokes must come before the dots of a layer");
+      if (!d.layers.back().dots.empty() || !d.layers.back().texts.empty())
+        in.fail("strokes must come before the dots and texts of a layer");
       d.layers.back().strokes.push_back(read_stroke(in));
+    } else if (k == "text") {
+      in.expect("text", 5);
+      d.layers.back().texts.push_back({{in.number(1), in.number(2)}, in.number(3), in.number(4), in.token(5)});
     } else if (k == "dot") {
+      if (!d.layers.back().texts.empty()) in.fail("dots must come before the texts of a layer");
       in.expect("dot", 4);
       d.layers.back().dots.push_back({{in.number(1), in.number(2)}, in.number(3), in.number(4)});
     } else {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <variant>
 
+#include "core/error.h"
 #include "drawing/layer_image.h"
 #include "npr/copperplate.h"
 #include "npr/hatching.h"
@@ -54,16 +55,13 @@ std::string layer_name(const Style& style, const Segmentation& segmentation, int
   return name + "/" + technique;
 }
 
-Illustration illustrate(const Volume& volume, const Segmentation& segmentation, const Camera& camera, const Style& style,
-                        const StageProgressFn& progress) {
+GBuffers cast_gbuffers(const Volume& volume, const Segmentation& segmentation, const Camera& camera, const Style& style,
+                       const StageProgressFn& progress) {
   const auto report = [&](const char* stage, double f) {
     if (progress) progress(stage, f);
   };
-  Illustration out;
-  out.camera = camera;
   const std::vector<int> drawn = style.drawn_labels(segmentation.label_count);
-
-  // G-buffers: only drawn labels stop rays.
+  // Only drawn labels stop rays.
   RaycastParams rp;
   rp.drawn_labels = drawn;
   rp.surface = style.gbuffer.surface;
@@ -73,11 +71,23 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
   rp.gradient = style.gbuffer.gradient;
   rp.normals = style.gbuffer.normals;
   rp.progress = [&](double f) { report("ray casting", f); };
-  if (drawn.empty()) {
-    out.gbuffers = make_empty_gbuffers(camera.width_px, camera.height_px);
-  } else {
-    out.gbuffers = raycast(volume, segmentation, camera, rp);
-  }
+  if (drawn.empty()) return make_empty_gbuffers(camera.width_px, camera.height_px);
+  return raycast(volume, segmentation, camera, rp);
+}
+
+Illustration illustrate(GBuffers gbuffers, const Segmentation& segmentation, const Camera& camera, const Style& style,
+                        const StageProgressFn& progress) {
+  const auto report = [&](const char* stage, double f) {
+    if (progress) progress(stage, f);
+  };
+  if (gbuffers.width() != camera.width_px || gbuffers.height() != camera.height_px)
+    throw Error("illustrate: the G-buffers are " + std::to_string(gbuffers.width()) + " x " +
+                std::to_string(gbuffers.height()) + " px, the camera " + std::to_string(camera.width_px) + " x " +
+                std::to_string(camera.height_px));
+  Illustration out;
+  out.camera = camera;
+  out.gbuffers = std::move(gbuffers);
+  const std::vector<int> drawn = style.drawn_labels(segmentation.label_count);
 
   // The light map; its blur is set on the page in mm, so it keeps its look at any G-buffer size.
   out.drawing.page_from_image = page_from_image(style, camera.width_px, camera.height_px);
@@ -175,6 +185,11 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
     report("outlines", 1);
   }
   return out;
+}
+
+Illustration illustrate(const Volume& volume, const Segmentation& segmentation, const Camera& camera, const Style& style,
+                        const StageProgressFn& progress) {
+  return illustrate(cast_gbuffers(volume, segmentation, camera, style, progress), segmentation, camera, style, progress);
 }
 
 }  // namespace siv

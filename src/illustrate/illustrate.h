@@ -55,6 +55,15 @@ using StageProgressFn = std::function<void(const std::string& stage, double frac
 Illustration illustrate(const Volume& volume, const Segmentation& segmentation, const Camera& camera,
                         const Style& style, const StageProgressFn& progress = {});
 
+// The two halves of it. Ray casting depends only on the camera, the segmentation, the style's "gbuffer"
+// section and which labels are drawn; everything after it can run again on the same buffers when only the
+// techniques' parameters or the light change (galleries, the viewer's live panels). `gbuffers` must be the
+// camera's size (Error otherwise).
+GBuffers cast_gbuffers(const Volume& volume, const Segmentation& segmentation, const Camera& camera, const Style& style,
+                       const StageProgressFn& progress = {});
+Illustration illustrate(GBuffers gbuffers, const Segmentation& segmentation, const Camera& camera, const Style& style,
+                        const StageProgressFn& progress = {});
+
 // The layer name of a label's technique: "<label name>/<technique>". The label's name is the style's, else
 // the names of the segments that carry the label joined by "+" ("skull+jaw"), else "label N".
 std::string layer_name(const Style& style, const Segmentation& segmentation, int label, const std::string& technique);

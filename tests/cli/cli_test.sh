@@ -220,6 +220,20 @@ check "too fine a stipple spacing exits 2" rc_is 2
 check "the error names labels.1.stipple.spacing_mm" err_has "labels.1.stipple.spacing_mm"
 check "no output for too fine a spacing" test ! -e "$tmp/fine.png"
 
+run gallery --session "$tmp/demo/cranium.session.json" --style engraving --size 128 --count 4 -o "$tmp/sheet.pdf" \
+  --save-styles "$tmp/picks" -q
+check "gallery exits 0" rc_is 0
+check "gallery names the style as given first" out_has "1: as given"
+check "gallery writes the sheet" test -s "$tmp/sheet.pdf"
+check "gallery writes the shown styles" test -s "$tmp/picks/gallery-4.json"
+run render --session "$tmp/demo/cranium.session.json" --style "$tmp/picks/gallery-2.json" --size 128 -o "$tmp/picked.png" -q
+check "a gallery style renders" rc_is 0
+run gallery --session "$tmp/demo/cranium.session.json" --count 1 -o "$tmp/sheet2.pdf"
+check "gallery refuses --count 1" rc_is 2
+check "the error names --count" err_has "--count"
+run gallery --session "$tmp/demo/cranium.session.json" --size 128 --count 4 -o "$tmp/sheet.pdf" --save-styles "$tmp/picks" -q
+check "gallery refuses to overwrite" rc_is 2
+
 run render --session "$tmp/demo/cranium.session.json" -o "$tmp/x.tiff"
 check "an unknown output format exits 2" rc_is 2
 check "the error names the output" err_has "x.tiff"

@@ -84,7 +84,7 @@ TEST_CASE("PDF bytes are identical across runs and qpdf --check passes", "[rende
 
 TEST_CASE("SVG has one named Inkscape layer per Drawing layer, mm units and unique ids", "[render][svg]") {
   auto d = siv::test::skull_phantom();
-  d.layers.push_back({"empty & <odd> \"name\"", {}, {}, {}});
+  d.layers.push_back({"empty & <odd> \"name\"", {}, {}, {}, {}});
   const std::string svg = as_text(siv::render::render_drawing(d, Format::Svg));
   CHECK(svg.find("width=\"50.8mm\" height=\"38.1mm\" viewBox=\"0 0 144 108") != std::string::npos);
   const std::regex layer_re("<g inkscape:groupmode=\"layer\" id=\"layer[0-9]+\" inkscape:label=\"([^\"]*)\">");
@@ -136,7 +136,7 @@ TEST_CASE("EPS bounding box is the page with paper, and tight around the ink wit
   d.width_mm = 50.8;
   d.height_mm = 38.1;
   d.page_from_image = siv::Affine2::scale(25.4 / 72, 25.4 / 72);  // image px = pt
-  d.layers.push_back({"dot", {}, {}, {{{40, 30}, 5, 1}}});
+  d.layers.push_back({"dot", {}, {}, {{{40, 30}, 5, 1}}, {}});
   RenderOptions o;
   o.paint_paper = false;
   siv::render::write_drawing(d, dir / "dot.eps", o);
