@@ -40,6 +40,7 @@ add_library(siv_core STATIC
   npr/silhouette.cpp
   npr/shading.cpp
   npr/outline.cpp
+  npr/label_region.cpp
   npr/hatching.cpp
   npr/stipple.cpp
   npr/copperplate.cpp
