@@ -12,7 +12,7 @@
 #include "core/rng.h"
 #include "lines/bezier_fit.h"
 #include "lines/waviness.h"
-#include "npr/hatching.h"
+#include "npr/label_region.h"
 
 namespace siv {
 namespace {

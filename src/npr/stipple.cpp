@@ -12,7 +12,7 @@
 #include "core/checks.h"
 #include "core/error.h"
 #include "core/rng.h"
-#include "npr/hatching.h"
+#include "npr/label_region.h"
 
 namespace siv {
 
