@@ -15,6 +15,7 @@ option(SIV_BUILD_TESTS "Build the test suite" ON)
 option(SIV_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
 option(SIV_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(SIV_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SIV_BUILD_VIEWER "Build the segmentation viewer siv-viewer (needs GLFW, epoxy, Dear ImGui)" ON)
 
 if(SIV_BUILD_FUZZ)
   # Every target gets coverage instrumentation and the sanitizers; only fuzz/ links libFuzzer's main.
@@ -43,6 +44,9 @@ set(SIV_SHARE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/share")
 add_subdirectory(src)
 add_subdirectory(render)
 add_subdirectory(cli)
+if(SIV_BUILD_VIEWER)
+  add_subdirectory(viewer)
+endif()
 
 if(SIV_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,141 @@
+// The segmentation viewer (thesis chapter 5): one GLFW window with an OpenGL 3.3 core context, the volume
+// drawn by VolumeRenderer, Dear ImGui panels, mouse and keyboard input, scripted runs and screenshots. The
+// document (volume, segmentation, history) lives in Document; everything else here is view state.
+// Illustration mode (issue 10) is meant to add its panels beside these, reading the same Document and camera.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camera/camera.h"
+#include "document.h"
+#include "picking.h"
+#include "script.h"
+#include "transfer_function.h"
+
+struct GLFWwindow;
+
+namespace siv::viewer {
+
+class VolumeRenderer;
+
+struct ViewerOptions {
+  std::filesystem::path volume;        // opened at start (empty: none)
+  std::filesystem::path segmentation;  // opened after the volume
+  std::filesystem::path session;       // instead of volume + segmentation
+  std::filesystem::path script;        // run it, then exit
+  std::filesystem::path screenshot;    // after the script (or the first frame), write the view and exit
+  int width = 1280, height = 800;      // window, px
+  std::filesystem::path autosave_dir;  // empty: no autosave
+  bool show_ui = true;                 // scripted runs start without panels
+};
+
+// What the speed measures do (volume_renderer.h draws; this chooses how much).
+struct SpeedSettings {
+  double full_step = 1.0;    // slice distance when still, in reference distances (the smallest voxel spacing)
+  double moving_step = 3.0;  // ... while the view changes
+  int moving_scale = 3;      // the off-screen target is the view / this while the view changes
+  double settle_s = 0.12;    // how long after the last change the full frame is drawn
+};
+
+struct ClipSettings {
+  bool enabled = false;
+  Eigen::Vector3d normal_world = Eigen::Vector3d::UnitY();  // unit; the side it points to is hidden
+  double offset_mm = 0;       // the plane passes through the volume's centre + offset * normal
+  bool truncates_growth = true;
+};
+
+class ViewerApp {
+ public:
+  explicit ViewerApp(const ViewerOptions& options);  // opens the window; throws siv::Error if it cannot
+  ~ViewerApp();
+  ViewerApp(const ViewerApp&) = delete;
+  ViewerApp& operator=(const ViewerApp&) = delete;
+
+  // Runs the script (if any) or the interactive loop; returns the exit status. Script errors throw.
+  int run();
+
+ private:
+  // Files and edits (interactive callers catch and show the error).
+  void open_volume(const std::filesystem::path& path);
+  void open_session(const std::filesystem::path& path);
+  void after_volume_loaded();
+  void apply(const std::vector<Operation>& ops);
+  void grow(GrowMode mode, const std::string& new_name = {});
+  void create_segment(const std::string& name);
+  void undo();
+  void redo();
+  void save_segmentation(const std::filesystem::path& path);
+  void save_session(const std::filesystem::path& path);
+  void pick_at(double x_px, double y_px);
+
+  // The view.
+  std::optional<ClipPlane> clip_voxel() const;
+  void reset_clip_to_view();
+  void set_view(ViewPreset preset);
+  void changed();  // the picture must be drawn again (and while it keeps changing, drawn fast)
+  void sync_gpu();
+  void draw_frame(bool moving, bool with_ui, bool reuse_slices);
+  void write_screenshot(const std::filesystem::path& path, bool with_ui);
+  void update_camera_size();
+  int view_x() const;  // the view's left edge in the framebuffer (the panel's width when shown)
+
+  // Interactive parts.
+  void interactive_loop();
+  void handle_input();
+  void build_ui();
+  void panel_files();
+  void panel_view();
+  void panel_classification();
+  void panel_segmenting();
+  void panel_segments();
+  void close_prompt();
+  void maybe_autosave();
+  void remember_recent(const std::filesystem::path& path);
+  void report(const std::string& line);
+  void show_error(const std::string& message);
+
+  // Scripted runs.
+  void run_script(const std::vector<ScriptCommand>& commands);
+  void run_command(const ScriptCommand& c);
+  void benchmark_rotate(int frames);
+  Segment& current_segment();
+
+  ViewerOptions options_;
+  GLFWwindow* window_ = nullptr;
+  std::unique_ptr<VolumeRenderer> renderer_;
+  Document doc_;
+  TransferFunction tf_;
+  Camera camera_;
+  ClipSettings clip_;
+  SpeedSettings speed_;
+  PickMode pick_mode_ = PickMode::OpacityThreshold;
+  float pick_threshold_ = 0.1f;
+  double tolerance_ = 200;
+  std::optional<std::array<double, 2>> range_;
+  int connectivity_ = 6;
+  std::optional<Pick> seed_;
+  std::uint16_t current_ = 0;  // current segment id; 0 = none
+  std::vector<std::uint16_t> hidden_;
+  bool show_segments_ = true, show_box_ = true, show_ui_ = true, grow_on_click_ = false;
+  GrowMode click_mode_ = GrowMode::Add;
+  float segment_opacity_ = 0.5f;
+  std::uint64_t uploaded_table_version_ = ~std::uint64_t{0};
+  bool tf_dirty_ = true, colours_dirty_ = true, scene_dirty_ = true, last_frame_moving_ = true;
+  std::chrono::steady_clock::time_point last_change_, last_autosave_;
+  bool autosave_pending_ = false;
+  std::string status_, error_;
+  std::vector<std::string> recent_;
+  std::string volume_field_, segmentation_field_, session_field_, new_segment_name_ = "skull";
+  bool close_requested_ = false, quit_now_ = false;
+  std::vector<float> histogram_;  // log counts over the value range, 0..1, for the classification graphs
+  int drag_channel_ = -1, drag_point_ = -1;
+  bool force_moving_ = false;     // script "quality moving"
+};
+
+}  // namespace siv::viewer
