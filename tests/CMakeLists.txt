@@ -52,6 +52,11 @@ catch_discover_tests(siv_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # The Cairo backend's tests (their own executable: they link render/ and call the real clients).
 add_subdirectory(render)
 
+# The segmentation viewer: its model, and siv-viewer end to end under Xvfb.
+if(SIV_BUILD_VIEWER)
+  add_subdirectory(viewer)
+endif()
+
 # The command line, end to end (exit codes, messages, no partial output).
 add_test(NAME cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:siv> ${SIV_SHARE_DIR}/sample/cranium.nrrd)
 

@@ -70,7 +70,7 @@ TransferFunction make_preset(TfPreset preset, double lo, double hi) {
       c[0] = ramp(x(200), x(1200), 0.75f, 1.0f);
       c[1] = ramp(x(200), x(1200), 0.62f, 0.98f);
       c[2] = ramp(x(200), x(1200), 0.45f, 0.92f);
-      c[3] = ramp(x(200), x(1200), 0.0f, 0.6f);
+      c[3] = ramp(x(200), x(1200), 0.0f, 0.3f);
       break;
     case TfPreset::SoftTissue:  // W 400, L 40: -160..240 HU
       c[0] = ramp(x(-160), x(240), 0.80f, 1.0f);

@@ -124,7 +124,7 @@ class ViewerApp {
   std::vector<std::uint16_t> hidden_;
   bool show_segments_ = true, show_box_ = true, show_ui_ = true, grow_on_click_ = false;
   GrowMode click_mode_ = GrowMode::Add;
-  float segment_opacity_ = 0.5f;
+  float segment_opacity_ = 0.15f;
   std::uint64_t uploaded_table_version_ = ~std::uint64_t{0};
   bool tf_dirty_ = true, colours_dirty_ = true, scene_dirty_ = true, last_frame_moving_ = true;
   std::chrono::steady_clock::time_point last_change_, last_autosave_;

@@ -34,6 +34,7 @@ uniform vec2 tf_map;
 uniform ivec3 size;
 uniform bool show_segments;
 uniform float segment_step;
+uniform float segment_opacity;
 out vec4 colour;
 void main() {
   float t = texture(volume_tex, tc).r;
@@ -43,8 +44,11 @@ void main() {
     if (id != 0u) {
       vec4 s = texelFetch(segment_tex, ivec2(int(id & 255u), int(id >> 8u)), 0);
       if (s.a > 0.0) {
-        c.rgb = mix(c.rgb, s.rgb, 0.8);
-        c.a = max(c.a, 1.0 - pow(1.0 - s.a, segment_step));
+        // Tint what the classification shows (keeping its light and dark), and make the segment visible
+        // where the classification hides it.
+        float lum = dot(c.rgb, vec3(0.3, 0.59, 0.11));
+        c.rgb = mix(c.rgb, s.rgb * (0.45 + 0.55 * lum), 0.75);
+        c.a = max(c.a, 1.0 - pow(1.0 - s.a * segment_opacity, segment_step));
       }
     }
   }
@@ -330,6 +334,7 @@ FrameStats VolumeRenderer::draw(const FrameParams& p, int view_x, int view_y, in
       glUniform2f(uniform(slice_program_, "tf_map"), static_cast<float>(ta), static_cast<float>(tb));
       glUniform1i(uniform(slice_program_, "show_segments"), p.show_segments && !label_bounds_.empty() ? 1 : 0);
       glUniform1f(uniform(slice_program_, "segment_step"), static_cast<float>(step_ratio));
+      glUniform1f(uniform(slice_program_, "segment_opacity"), p.segment_opacity);
       glActiveTexture(GL_TEXTURE0);
       glBindTexture(GL_TEXTURE_3D, volume_tex_.get());
       glActiveTexture(GL_TEXTURE1);

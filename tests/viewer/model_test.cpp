@@ -1,0 +1,172 @@
+// The viewer's parts without GL: the camera's GL matrices agree with the core camera (so the saved session
+// is the view on screen), the trackball, slicing, picking, classification, scripts and undo steps.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "document.h"
+#include "phantom/phantoms.h"
+#include "picking.h"
+#include "script.h"
+#include "segment/region_grow.h"
+#include "slicing.h"
+#include "transfer_function.h"
+#include "view_camera.h"
+
+using namespace siv;
+using namespace siv::viewer;
+
+namespace {
+
+Volume ball_volume() {
+  PhantomParams p;
+  p.size = {33, 33, 17};
+  p.spacing_mm = Eigen::Vector3d(1, 1, 2);
+  return make_phantom(Sphere{Eigen::Vector3d::Zero(), 10}, p);
+}
+
+}  // namespace
+
+TEST_CASE("The GL matrix puts world points where the core camera does", "[viewer][model]") {
+  const Volume v = ball_volume();
+  for (Projection proj : {Projection::Orthographic, Projection::Perspective}) {
+    Camera c = default_view(v, 320, 200, proj);
+    rotate_view(c, camera_axis_rotation(1, 35) * camera_axis_rotation(0, -20));
+    pan(c, 12, -7);
+    const auto depth = depth_range(c, volume_corners_mm(v));
+    const Eigen::Matrix4d m = clip_from_world(c, depth[0], depth[1]);
+    for (const auto& p : volume_corners_mm(v)) {
+      const Eigen::Vector4d q = m * p.homogeneous();
+      const Eigen::Vector3d ndc = q.head<3>() / q.w();
+      // GL window px (y up) to image px (y down).
+      const double x = (ndc.x() + 1) * 0.5 * c.width_px, y = (1 - ndc.y()) * 0.5 * c.height_px;
+      const Eigen::Vector3d want = image_from_world(c, p);
+      INFO(to_string(c));
+      CHECK(x == Approx(want.x()).margin(1e-6));
+      CHECK(y == Approx(want.y()).margin(1e-6));
+      CHECK(std::abs(ndc.z()) <= 1.0);
+    }
+  }
+}
+
+TEST_CASE("The trackball carries the point under the mouse along", "[viewer][model]") {
+  const Volume v = ball_volume();
+  Camera c = default_view(v, 400, 400);
+  const Eigen::Vector3d world = c.centre_mm + c.world_from_camera * Eigen::Vector3d(0, 0, -8);  // in front of the centre
+  const Eigen::Vector3d before = image_from_world(c, world);
+  rotate_view(c, trackball(c, {200, 200}, {230, 200}));
+  const Eigen::Vector3d after = image_from_world(c, world);
+  CHECK(after.x() > before.x());        // dragging right turns the front to the right
+  CHECK(after.y() == Approx(before.y()).margin(1e-9));
+  CHECK(c.world_from_camera.norm() == Approx(1));
+}
+
+TEST_CASE("View-aligned slices lie in the clipped box, farthest first, a spacing apart", "[viewer][model]") {
+  const Volume v = ball_volume();
+  Camera c = default_view(v, 200, 200);
+  rotate_view(c, camera_axis_rotation(1, 25) * camera_axis_rotation(0, 40));
+  const VoxelBox box{Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d(32.5, 32.5, 16.5)};
+  const ClipPlane clip{Eigen::Vector3d(1, 0.5, 0), 20};
+  const auto g = view_aligned_slices(v.world_from_voxel(), box, c, 1.0, clip);
+  REQUIRE(g.slice_count > 20);
+  const Eigen::Vector3d f = view_direction(c);
+  double last = 1e300;
+  for (std::size_t i = 0; i < g.triangles.size(); ++i) {
+    const Eigen::Vector3d x = g.triangles[i].cast<double>();
+    CHECK((x.array() >= box.lo.array() - 1e-4).all());
+    CHECK((x.array() <= box.hi.array() + 1e-4).all());
+    CHECK(clip.normal.dot(x) <= clip.d + 1e-4);
+    const double s = f.dot(v.world_from_voxel() * x);
+    CHECK(s <= last + 1e-3);
+    if (i % 3 == 0 && s < last - 1e-3) {
+      if (last < 1e299) CHECK(std::abs((last - s) - std::round(last - s)) < 1e-3);  // whole spacings apart
+      last = s;
+    }
+  }
+}
+
+TEST_CASE("A pick takes the entry point or the first opaque voxel, on the kept side of the clip plane", "[viewer][model]") {
+  const Volume v = ball_volume();
+  const Camera c = default_view(v, 400, 400);  // anterior: the ray runs along +y
+  PickParams p;
+  p.mode = PickMode::EntryPoint;
+  const auto entry = pick_voxel(v, c, 200.5, 200.5, p);
+  REQUIRE(entry);
+  CHECK(entry->voxel == Index3{16, 0, 8});
+  p.mode = PickMode::OpacityThreshold;
+  p.opacity = [](double value) { return value > 0 ? 1.0 : 0.0; };
+  const auto hit = pick_voxel(v, c, 200.5, 200.5, p);
+  REQUIRE(hit);
+  CHECK(hit->voxel == Index3{16, 6, 8});  // the ball's front: world y = -10 mm
+  p.clip = ClipPlane{Eigen::Vector3d(0, -1, 0), -16};  // keeps y >= 16: beyond the ball's centre
+  const auto clipped = pick_voxel(v, c, 200.5, 200.5, p);
+  REQUIRE(clipped);
+  CHECK(clipped->voxel == Index3{16, 16, 8});
+  CHECK_FALSE(pick_voxel(v, c, 2, 2, p));  // a corner of the view misses the ball
+}
+
+TEST_CASE("Classification presets, tidy points and the opacity correction", "[viewer][model]") {
+  TransferFunction tf = make_preset(TfPreset::Bone, -1024, 3071);
+  CHECK(opacity(tf, 0) == 0);
+  CHECK(opacity(tf, 1500) > 0.2f);
+  tf.channels[3][2].x = 2;  // dragged past the end
+  tidy(tf, TfChannel::Alpha, 2);
+  for (std::size_t i = 1; i < kTfPoints; ++i) CHECK(tf.channels[3][i].x >= tf.channels[3][i - 1].x);
+  CHECK(tf.channels[3].back().x == 1);
+  const auto one = tf_table(tf, 64, 1), half = tf_table(tf, 64, 0.5);
+  for (std::size_t i = 0; i < one.size(); ++i)
+    CHECK(1 - one[i][3] == Approx((1 - half[i][3]) * (1 - half[i][3])).margin(1e-5));
+  tf.use_power_alpha = true;
+  tf.power_exponent = 2;
+  CHECK(opacity(tf, tf.lo_value + 0.5 * (tf.hi_value - tf.lo_value)) == Approx(0.25));
+}
+
+TEST_CASE("Bad script lines are refused with their line number", "[viewer][model]") {
+  CHECK(parse_script("# a comment\nview left\nclick 10 20\n", "s.txt").size() == 2);
+  const auto refuses = [](const std::string& text, const std::string& needle) {
+    try {
+      parse_script(text, "s.txt");
+    } catch (const InputError& e) {
+      INFO(e.what());
+      CHECK(std::string(e.what()).find(needle) != std::string::npos);
+      return true;
+    }
+    return false;
+  };
+  CHECK(refuses("view left\nfly away\n", "line 2"));
+  CHECK(refuses("click 10\n", "takes 2 arguments"));
+  CHECK(refuses("click ten 20\n", "expected a number"));
+  CHECK(refuses("view sideways\n", "expected a view"));
+  CHECK(refuses("clip maybe\n", "on or off"));
+  CHECK(refuses("tolerance -3\n", ">= 0"));
+  CHECK(refuses("load\n", "missing argument"));
+}
+
+TEST_CASE("A grow is one undo step through the core and matches its voxel count", "[viewer][model]") {
+  Document doc;
+  doc.set_volume(ball_volume());
+  GrowOp g;
+  g.seed = {16, 16, 8};
+  g.tolerance = 100;
+  g.segment = "ball";
+  g.mode = GrowMode::New;
+  doc.apply({g});
+  const Region core = grow_region(doc.volume(), grow_params(g, "grow"));
+  REQUIRE(doc.segmentation().segments.size() == 1);
+  CHECK(segment_voxel_counts(doc.segmentation()).at(doc.segmentation().segments[0].id) == core.voxel_count);
+  CHECK(doc.is_modified());
+  CHECK(doc.operations().size() == 1);
+  REQUIRE(doc.undo());  // the segment and its voxels go together
+  CHECK(doc.segmentation().segments.empty());
+  CHECK(doc.operations().empty());
+  REQUIRE(doc.redo());
+  CHECK(segment_voxel_counts(doc.segmentation()).at(doc.segmentation().segments[0].id) == core.voxel_count);
+  // A failing step leaves nothing behind.
+  GrowOp bad = g;
+  bad.segment = "outside";
+  bad.seed = {99, 0, 0};
+  CHECK_THROWS_AS(doc.apply({bad}), InputError);
+  CHECK(doc.segmentation().segments.size() == 1);
+  CHECK(doc.operations().size() == 1);
+}

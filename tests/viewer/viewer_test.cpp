@@ -1,0 +1,236 @@
+// siv-viewer end to end under Xvfb (tests/viewer/CMakeLists.txt wraps these in xvfb-run): a scripted click on
+// a phantom seeds the expected voxel, growing matches the core's count, a saved session's camera renders with
+// `siv render --session` to the silhouette on screen, the sample CT's default view matches a golden picture,
+// and bad scripts or a missing volume fail clearly. SIV_UPDATE_GOLDEN=1 rewrites golden/viewer/ instead.
+#include <catch2/catch.hpp>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "io/file_io.h"
+#include "io/seg_nrrd.h"
+#include "io/volume_io.h"
+#include "phantom/phantoms.h"
+#include "segment/region_grow.h"
+#include "support/raster_compare.h"
+
+using namespace siv;
+
+namespace {
+
+struct Run {
+  int status = -1;
+  std::string out, err;
+};
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::path(SIV_VIEWER_SCRATCH) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+Run run(const std::string& command, const std::filesystem::path& dir) {
+  const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const int rc = std::system((command + " >" + quoted(out) + " 2>" + quoted(err)).c_str());
+  Run r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = read_text_file(out);
+  r.err = read_text_file(err);
+  return r;
+}
+
+Run viewer(const std::filesystem::path& dir, const std::string& script, const std::string& args = "") {
+  const auto file = dir / "script.txt";
+  std::ofstream(file) << script;
+  return run(std::string(SIV_VIEWER_BINARY) + " --script " + quoted(file) + " " + args, dir);
+}
+
+// A ball of radius 20 mm on anisotropic voxels (1 x 1 x 2 mm), centre voxel (32, 32, 16) at world 0.
+std::filesystem::path write_ball(const std::filesystem::path& dir) {
+  PhantomParams p;
+  p.size = {65, 65, 33};
+  p.spacing_mm = Eigen::Vector3d(1, 1, 2);
+  const auto path = dir / "ball.nrrd";
+  write_volume(make_phantom(Sphere{Eigen::Vector3d::Zero(), 20}, p), path);
+  return path;
+}
+
+// A torus about z (major 18 mm, minor 6 mm): from an oblique view its silhouette is a tilted ring.
+std::filesystem::path write_torus(const std::filesystem::path& dir) {
+  PhantomParams p;
+  p.size = {65, 65, 33};
+  p.spacing_mm = Eigen::Vector3d(1, 1, 2);
+  const auto path = dir / "torus.nrrd";
+  write_volume(make_phantom(Torus{}, p), path);
+  return path;
+}
+
+std::optional<Index3> seed_in(const std::string& out) {
+  std::smatch m;
+  if (!std::regex_search(out, m, std::regex(R"(seed \((\d+), (\d+), (\d+)\))"))) return std::nullopt;
+  return Index3{std::stoll(m[1]), std::stoll(m[2]), std::stoll(m[3])};
+}
+
+long long grown_voxels(const std::string& out) {
+  std::smatch m;
+  if (!std::regex_search(out, m, std::regex(R"(, (\d+) voxels)"))) return -1;
+  return std::stoll(m[1]);
+}
+
+// Pixels brighter than `level` (screenshots: dark background) or darker (renderer buffers inverted).
+struct Mask {
+  int width = 0, height = 0;
+  std::vector<bool> on;
+  int count() const { return static_cast<int>(std::count(on.begin(), on.end(), true)); }
+};
+Mask mask_of(const test::GreyImage& g, int level, int rows) {
+  Mask m{g.width, rows, std::vector<bool>(static_cast<std::size_t>(g.width * rows))};
+  for (int y = 0; y < rows; ++y)
+    for (int x = 0; x < g.width; ++x) m.on[static_cast<std::size_t>(y * g.width + x)] = g.at(x, y) > level;
+  return m;
+}
+
+// Share of pixels in one mask but not the other, over the union.
+double mismatch(const Mask& a, const Mask& b) {
+  int both = 0, either = 0;
+  for (std::size_t i = 0; i < a.on.size(); ++i) {
+    both += a.on[i] && b.on[i];
+    either += a.on[i] || b.on[i];
+  }
+  return either ? 1.0 - static_cast<double>(both) / either : 0;
+}
+
+}  // namespace
+
+TEST_CASE("A scripted click on the phantom seeds the voxel under the pixel", "[viewer][gl][click]") {
+  const auto dir = scratch("click");
+  const auto ball = write_ball(dir);
+  // Anterior view: the centre pixel's ray runs along +y through voxel column (32, *, 16); the ball's front
+  // voxel is y = 32 - 20 = 12, the box's entry voxel y = 0.
+  const Run r = viewer(dir, "load " + ball.string() + "\nsize 400 400\nview anterior\nclick 200 200\npick entry\nclick 200 200\n");
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const auto first = seed_in(r.out);
+  REQUIRE(first);
+  CHECK(*first == Index3{32, 12, 16});
+  const auto second = seed_in(r.out.substr(r.out.find("seed") + 4));
+  REQUIRE(second);
+  CHECK(*second == Index3{32, 0, 16});
+}
+
+TEST_CASE("Growing from a click gives the core's voxel count, saved in the .seg.nrrd", "[viewer][gl][grow]") {
+  const auto dir = scratch("grow");
+  const auto ball = write_ball(dir);
+  const Run r = viewer(dir, "load " + ball.string() + "\nsize 400 400\nclick 200 200\ntolerance 100\ngrow-new ball\nlabel 2\n"
+                            "save-seg " + (dir / "ball.seg.nrrd").string() + "\n");
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const Volume v = read_volume(ball);
+  GrowParams p;
+  p.seed = {32, 12, 16};
+  p.tolerance = 100;
+  const Region core = grow_region(v, p);
+  CHECK(grown_voxels(r.out) == core.voxel_count);
+  const Segmentation seg = read_seg_nrrd(dir / "ball.seg.nrrd");
+  REQUIRE(seg.segments.size() == 1);
+  CHECK(seg.segments[0].name == "ball");
+  CHECK(seg.segments[0].interest_label == 2);
+  CHECK(segment_voxel_counts(seg).at(seg.segments[0].id) == core.voxel_count);
+}
+
+TEST_CASE("A saved session's camera renders with siv render to the silhouette on screen", "[viewer][gl][session]") {
+  for (const std::string projection : {"orthographic", "perspective"}) {
+    const auto dir = scratch("session_" + projection);
+    const auto torus = write_torus(dir);
+    // The torus tube at world (18, 0, 0) = voxel (50, 32, 16).
+    const Run r = viewer(dir, "load " + torus.string() + "\nsize 360 300\nbox off\nprojection " + projection +
+                                  "\nrotate x -55\nrotate y 25\nzoom 1.3\npan 15 -10\nseed 50 32 16\ntolerance 100\ngrow-new ring\n"
+                                  "save-session " + (dir / "ring.session.json").string() + "\nscreenshot " + (dir / "screen.png").string() + "\n");
+    INFO(projection << "\n" << r.out << r.err);
+    REQUIRE(r.status == 0);
+    const Run render = run(std::string(SIV_BINARY) + " render --session " + quoted(dir / "ring.session.json") + " -q -o " +
+                               quoted(dir / "render.png") + " --dump-buffers " + quoted(dir / "buffers"),
+                           dir);
+    INFO(render.out << render.err);
+    REQUIRE(render.status == 0);
+    const auto screen = test::read_png(dir / "screen.png");
+    const auto labels = test::read_png(dir / "buffers" / "labels.png");  // the G-buffer, a legend strip below
+    REQUIRE(screen.width == 360);
+    REQUIRE(screen.height == 300);
+    REQUIRE(labels.width == 360);
+    REQUIRE(labels.height >= 300);
+    const Mask on_screen = mask_of(screen, 45, 300), rendered = mask_of(labels, 10, 300);
+    INFO("screen " << on_screen.count() << " px, rendered " << rendered.count() << " px");
+    CHECK(on_screen.count() > 3000);
+    CHECK(std::abs(on_screen.count() - rendered.count()) < 0.08 * rendered.count());
+    CHECK(mismatch(on_screen, rendered) < 0.1);
+  }
+}
+
+TEST_CASE("The sample CT's default view is not blank and matches its golden picture", "[viewer][gl][golden]") {
+  const auto dir = scratch("golden");
+  const auto shot = dir / "sample_ct.png";
+  const Run r = run(std::string(SIV_VIEWER_BINARY) + " " + quoted(SIV_SAMPLE_CT) + " --size 400x400 --screenshot " + quoted(shot), dir);
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const auto full = test::read_png(shot);
+  REQUIRE(full.width == 400);
+  // Compared at half size (200 x 200 grey): small golden files, and antialiasing differences average out.
+  test::GreyImage half{200, 200, std::vector<std::uint8_t>(200 * 200)};
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 200; ++x)
+      half.v[static_cast<std::size_t>(y * 200 + x)] = static_cast<std::uint8_t>(
+          (full.at(2 * x, 2 * y) + full.at(2 * x + 1, 2 * y) + full.at(2 * x, 2 * y + 1) + full.at(2 * x + 1, 2 * y + 1) + 2) / 4);
+  const Mask bright = mask_of(half, 60, 200);
+  CHECK(bright.count() > 0.15 * 200 * 200);  // the skull fills a good part of the view
+  const auto golden = std::filesystem::path(SIV_GOLDEN_DIR) / "viewer" / "sample_ct_default.png";
+  const char* update = std::getenv("SIV_UPDATE_GOLDEN");
+  if (update && std::string(update) == "1") {
+    std::filesystem::create_directories(golden.parent_path());
+    test::write_png(golden, half);
+    return;
+  }
+  INFO("golden " << golden.string() << " (regenerate with SIV_UPDATE_GOLDEN=1)");
+  REQUIRE(std::filesystem::exists(golden));
+  const auto want = test::read_png(golden);
+  const auto diff = test::compare(half, want);
+  if (diff.mean >= 2 || diff.blurred_max >= 32) {
+    test::write_png(dir / "actual.png", half);
+    test::write_png(dir / "diff.png", test::difference_image(half, want));
+  }
+  INFO(test::to_string(diff) << "; actual and diff in " << dir.string());
+  CHECK(diff.mean < 2);
+  CHECK(diff.blurred_max < 32);
+}
+
+TEST_CASE("Bad script lines and a missing volume fail clearly with a non-zero exit", "[viewer][gl][errors]") {
+  const auto dir = scratch("errors");
+  const auto ball = write_ball(dir);
+  Run r = viewer(dir, "load " + ball.string() + "\nzoom 2\nfly to the moon\n");
+  CHECK(r.status == 2);
+  CHECK(r.err.find("line 3") != std::string::npos);
+  CHECK(r.err.find("unknown command \"fly\"") != std::string::npos);
+  CHECK(r.out.find("opened") == std::string::npos);  // checked before anything ran
+  r = viewer(dir, "load " + ball.string() + "\nclick 1 2 3\n");
+  CHECK(r.status == 2);
+  CHECK(r.err.find("line 2") != std::string::npos);
+  r = viewer(dir, "load " + (dir / "no_such.nrrd").string() + "\n");
+  CHECK(r.status == 2);
+  CHECK(r.err.find("no_such.nrrd") != std::string::npos);
+  r = run(std::string(SIV_VIEWER_BINARY) + " " + quoted(dir / "missing.nrrd") + " --screenshot " + quoted(dir / "x.png"), dir);
+  CHECK(r.status != 0);
+  CHECK(r.err.find("missing.nrrd") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir / "x.png"));
+  r = viewer(dir, "load " + ball.string() + "\nsize 200 200\nclick 2 2\n");  // a corner: nothing there
+  CHECK(r.status == 2);
+  CHECK(r.err.find("found no voxel") != std::string::npos);
+  r = viewer(dir, "load " + ball.string() + "\ngrow\n");  // no seed
+  CHECK(r.status == 2);
+  CHECK(r.err.find("pick a seed first") != std::string::npos);
+}
