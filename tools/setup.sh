@@ -13,6 +13,7 @@ packages=(
   catch2 libbenchmark-dev
   libcairo2-dev poppler-utils librsvg2-bin ghostscript qpdf
   clang-14 libclang-rt-14-dev
+  libglfw3-dev libimgui-dev libepoxy-dev libegl-dev xvfb xauth libgl1-mesa-dri mesa-utils
   invesalius-examples
 )
 missing=()

@@ -200,11 +200,12 @@ void ViewerApp::panel_view() {
   }
   if (ImGui::TreeNode("Speed")) {
     float full = static_cast<float>(speed_.full_step), moving = static_cast<float>(speed_.moving_step);
-    if (ImGui::SliderFloat("still: voxel steps", &full, 0.25f, 4)) speed_.full_step = full;
-    if (ImGui::SliderFloat("moving: voxel steps", &moving, 0.5f, 8)) speed_.moving_step = moving;
-    ImGui::SliderInt("moving: 1/scale", &speed_.moving_scale, 1, 8);
+    bool edited = false;
+    if (ImGui::SliderFloat("still: voxel steps", &full, 0.25f, 4)) speed_.full_step = full, edited = true;
+    if (ImGui::SliderFloat("moving: voxel steps", &moving, 0.5f, 8)) speed_.moving_step = moving, edited = true;
+    edited |= ImGui::SliderInt("moving: 1/scale", &speed_.moving_scale, 1, 8);
     ImGui::TreePop();
-    changed();
+    if (edited) changed();
   }
 }
 

@@ -60,6 +60,7 @@ const std::vector<Syntax>& table() {
       {"box", {A::OnOff}, 0, "box on|off               the bounding box"},
       {"ui", {A::OnOff}, 0, "ui on|off                the panels (scripted runs start with them off)"},
       {"quality", {A::Quality}, 0, "quality full|moving      draw as when still, or as while dragging"},
+      {"speed", {A::Number, A::Number, A::Number}, 0, "speed SCALE MOVING FULL      while moving: target 1/SCALE, slices MOVING voxels apart; still: FULL apart"},
       {"undo", {}, 0, "undo"},
       {"redo", {}, 0, "redo"},
       {"save-seg", {A::Rest}, 0, "save-seg PATH            write the segmentation (.seg.nrrd)"},

@@ -516,7 +516,12 @@ void ViewerApp::run_command(const ScriptCommand& c) {
     show_ui_ = script_on(c, 0);
     update_camera_size();
   } else if (n == "quality") force_moving_ = arg(0) == "moving";
-  else if (n == "undo") undo();
+  else if (n == "speed") {
+    if (num(0) < 1 || num(0) > 16 || num(1) <= 0 || num(2) <= 0) throw InputError("", "", "speed: SCALE 1..16, steps > 0");
+    speed_.moving_scale = static_cast<int>(num(0));
+    speed_.moving_step = num(1);
+    speed_.full_step = num(2);
+  } else if (n == "undo") undo();
   else if (n == "redo") redo();
   else if (n == "save-seg") save_segmentation(arg(0));
   else if (n == "save-session") save_session(arg(0));

@@ -39,7 +39,7 @@ struct ViewerOptions {
 struct SpeedSettings {
   double full_step = 1.0;    // slice distance when still, in reference distances (the smallest voxel spacing)
   double moving_step = 3.0;  // ... while the view changes
-  int moving_scale = 3;      // the off-screen target is the view / this while the view changes
+  int moving_scale = 4;      // the off-screen target is the view / this while the view changes
   double settle_s = 0.12;    // how long after the last change the full frame is drawn
 };
 
