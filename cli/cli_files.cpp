@@ -19,12 +19,6 @@ void refuse_overwrite(const std::filesystem::path& p, bool force) {
   if (!force && std::filesystem::exists(p, ec)) throw InputError(p, "", "already exists; pass --force to overwrite it");
 }
 
-Segmentation read_segmentation_file(const std::filesystem::path& path, const Volume& volume) {
-  const std::string name = to_lower(path.string());
-  const Segmentation seg = ends_with(name, ".nrrd") ? read_seg_nrrd(path) : read_labelmap(path);
-  return place_on_volume_grid(seg, volume, path);
-}
-
 std::vector<std::filesystem::path> preset_dirs() {
   std::vector<std::filesystem::path> dirs;
   if (const char* env = std::getenv("SIV_PRESETS"); env && *env) dirs.emplace_back(env);

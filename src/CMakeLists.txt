@@ -25,6 +25,7 @@ add_library(siv_core STATIC
   drawing/compose.cpp
   io/itksnap_labels.cpp
   io/seg_nrrd.cpp
+  io/segmentation_file.cpp
   segment/edit_history.cpp
   segment/region.cpp
   segment/region_grow.cpp

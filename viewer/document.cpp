@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "io/itksnap_labels.h"
 #include "io/seg_nrrd.h"
+#include "io/segmentation_file.h"
 #include "io/volume_io.h"
 
 namespace siv::viewer {
@@ -26,8 +27,7 @@ Box3 unite(const Box3& a, const Box3& b) {
 }  // namespace
 
 Segmentation read_segmentation_for(const std::filesystem::path& path, const Volume& volume) {
-  const Segmentation seg = ends_with_lower(path.string(), ".nrrd") ? read_seg_nrrd(path) : read_labelmap(path);
-  return place_on_volume_grid(seg, volume, path);
+  return read_segmentation_file(path, volume);
 }
 
 Box3 record_box(const EditRecord& record, const Size3& n) {
