@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -48,6 +50,25 @@ struct RowRing {
   void mark(int y) { tag[static_cast<std::size_t>(y % static_cast<int>(tag.size()))] = y; }
 };
 
+// out[x] = sum over k of taps[k] * rows[k][x], k = 0 .. n - 1, summed from 0 in the order of k: the same
+// operations for every x however the loop is blocked, so the result does not depend on the blocking. Blocks
+// of 16 pixels keep their sums in four SSE registers across the taps (taps outer over whole rows loaded and
+// stored the sums once per tap: 60 % of the smoothing time).
+void convolve(const float* const* rows, const float* taps, int n, int w, float* out) {
+  using Block = Eigen::Array<float, 16, 1>;
+  int x = 0;
+  for (; x + 16 <= w; x += 16) {
+    Block sum = Block::Zero();
+    for (int k = 0; k < n; ++k) sum += taps[k] * Eigen::Map<const Block>(rows[k] + x);
+    Eigen::Map<Block>(out + x) = sum;
+  }
+  for (; x < w; ++x) {
+    float sum = 0.0f;
+    for (int k = 0; k < n; ++k) sum += taps[k] * rows[k][x];
+    out[x] = sum;
+  }
+}
+
 // One channel of the image, Gaussian-smoothed row by row (separable, edges clamped: the border pixel
 // repeats), streamed so that only 2r + 3 rows are held: no image-sized buffers (fresh memory costs more
 // than the arithmetic here: 16 MB of new pages took 17 ms on the 2-core test machine).
@@ -55,42 +76,44 @@ class SmoothedChannel {
  public:
   SmoothedChannel(const float* base, int stride, int w, int h, const std::vector<float>& taps)
       : base_(base), stride_(stride), w_(w), h_(h), r_(static_cast<int>(taps.size() / 2)), taps_(taps),
-        across_(w, 2 * r_ + 3), smoothed_(w, 4), pad_(static_cast<std::size_t>(w + 2 * r_)) {}
+        across_(w, 2 * r_ + 3), smoothed_(w, 4), pad_(static_cast<std::size_t>(w + 2 * r_)),
+        rows_(taps.size()), pad_rows_(taps.size()) {}
 
   // The smoothed row clamp(y).
   const float* row(int y) {
     y = std::clamp(y, 0, h_ - 1);
     float* out = smoothed_.slot(y);
     if (smoothed_.holds(y)) return out;
-    std::fill(out, out + w_, 0.0f);
-    for (int k = 0; k <= 2 * r_; ++k) {
-      const float t = taps_[static_cast<std::size_t>(k)];
-      const float* src = along_x(std::clamp(y + k - r_, 0, h_ - 1));
-      for (int x = 0; x < w_; ++x) out[x] += t * src[x];
-    }
+    for (int k = 0; k <= 2 * r_; ++k) rows_[static_cast<std::size_t>(k)] = along_x(std::clamp(y + k - r_, 0, h_ - 1));
+    convolve(rows_.data(), taps_.data(), 2 * r_ + 1, w_, out);
     smoothed_.mark(y);
     return out;
   }
 
  private:
-  // Source row y smoothed along x: the row padded with r clamped values each side, taps outer, pixels inner.
+  // Source row y smoothed along x: the row padded with r clamped values each side, then the taps.
   const float* along_x(int y) {
     float* out = across_.slot(y);
     if (across_.holds(y)) return out;
     const float* src = base_ + static_cast<std::ptrdiff_t>(y) * w_ * stride_;
-    for (int i = 0; i < w_ + 2 * r_; ++i) {
-      const float value = src[static_cast<std::ptrdiff_t>(std::clamp(i - r_, 0, w_ - 1)) * stride_];
-      if (!std::isfinite(value))
-        throw Error("canny: pixel (" + std::to_string(std::clamp(i - r_, 0, w_ - 1)) + ", " + std::to_string(y) +
-                    ") is not finite");
-      pad_[static_cast<std::size_t>(i)] = value;
+    float* pad = pad_.data();
+    float* mid = pad + r_;
+    if (stride_ == 1) {
+      std::copy(src, src + w_, mid);
+    } else {
+      for (int x = 0; x < w_; ++x) mid[x] = src[static_cast<std::ptrdiff_t>(x) * stride_];
     }
-    std::fill(out, out + w_, 0.0f);
-    for (int k = 0; k <= 2 * r_; ++k) {
-      const float t = taps_[static_cast<std::size_t>(k)];
-      const float* p = pad_.data() + k;
-      for (int x = 0; x < w_; ++x) out[x] += t * p[x];
+    // Not finite: all exponent bits set. An or over the row vectorises; the pixel is looked for only then.
+    std::uint32_t is_bad = 0;
+    for (int x = 0; x < w_; ++x) is_bad |= (std::bit_cast<std::uint32_t>(mid[x]) & 0x7f800000u) == 0x7f800000u;
+    if (is_bad) {
+      const int x = static_cast<int>(std::find_if(mid, mid + w_, [](float v) { return !std::isfinite(v); }) - mid);
+      throw Error("canny: pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") is not finite");
     }
+    std::fill(pad, mid, mid[0]);
+    std::fill(mid + w_, mid + w_ + r_, mid[w_ - 1]);
+    for (int k = 0; k <= 2 * r_; ++k) pad_rows_[static_cast<std::size_t>(k)] = pad + k;
+    convolve(pad_rows_.data(), taps_.data(), 2 * r_ + 1, w_, out);
     across_.mark(y);
     return out;
   }
@@ -100,6 +123,7 @@ class SmoothedChannel {
   std::vector<float> taps_;
   RowRing across_, smoothed_;
   std::vector<float> pad_;
+  std::vector<const float*> rows_, pad_rows_;  // the convolutions' input rows: along y, along x
 };
 
 // The detector's gradient, row by row: squared magnitude m2 and a direction (gx, gy) per pixel. One channel:
