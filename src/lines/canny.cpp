@@ -126,92 +126,101 @@ class SmoothedChannel {
   std::vector<const float*> rows_, pad_rows_;  // the convolutions' input rows: along y, along x
 };
 
-// The detector's gradient, row by row: squared magnitude m2 and a direction (gx, gy) per pixel. One channel:
-// central differences of the smoothed image, image units per px, m2 = gx^2 + gy^2. Three channels: the
-// structure tensor summed over channels (Di Zenzo 1986), m2 its largest eigenvalue and (gx, gy) that
-// eigenvector (unnormalised; its sign is arbitrary).
+// The detector's gradient, row by row: squared magnitude m2 per pixel and what gives the direction. One
+// channel: central differences (gx, gy) of the smoothed image, image units per px, m2 = gx^2 + gy^2. Three
+// channels: the structure tensor [a b; b d] summed over channels (Di Zenzo 1986), m2 its largest eigenvalue;
+// the direction, that eigenvector, is computed by `direction` only where NMS asks (a few pixels in a hundred:
+// on every pixel it took a third of the normal image's time).
 class GradientRows {
  public:
   GradientRows(const float* base, int channels, int w, int h, double sigma_px)
-      : w_(w), h_(h), is_signed_(channels == 1), taps_(gaussian_taps(sigma_px)), m2_(w, 4), gx_(w, 4), gy_(w, 4),
-        cx_(static_cast<std::size_t>(w)), cy_(static_cast<std::size_t>(w)), jxx_(cx_), jxy_(cx_), jyy_(cx_) {
+      : w_(w), h_(h), is_signed_(channels == 1), taps_(gaussian_taps(sigma_px)), m2_(w, 4), p_(w, 4), q_(w, 4),
+        s_(is_signed_ ? 0 : w, 4), cx_(static_cast<std::size_t>(channels), std::vector<float>(static_cast<std::size_t>(w))),
+        cy_(cx_), root_(static_cast<std::size_t>(w)) {
     for (int c = 0; c < channels; ++c) channels_.emplace_back(base + c, channels, w, h, taps_);
   }
   int width() const { return w_; }
   int height() const { return h_; }
   bool is_signed() const { return is_signed_; }
 
-  // Row clamp(y) of m2, gx, gy.
+  // Row clamp(y): m2, and (gx, gy) in (p, q) for one channel, the tensor's (a, b, d) in (p, q, s) for three.
   struct Row {
-    const float *m2, *gx, *gy;
+    const float *m2, *p, *q, *s;
   };
   Row row(int y) {
     y = std::clamp(y, 0, h_ - 1);
     if (!m2_.holds(y)) compute(y);
-    return {m2_.slot(y), gx_.slot(y), gy_.slot(y)};
+    return {m2_.slot(y), p_.slot(y), q_.slot(y), is_signed_ ? nullptr : s_.slot(y)};
+  }
+
+  // The gradient direction (gx, gy) at pixel x of `r`, not normalised; for three channels the eigenvector of
+  // the largest eigenvalue (its sign is arbitrary).
+  std::array<float, 2> direction(const Row& r, int x) const {
+    if (is_signed_) return {r.p[x], r.q[x]};
+    const float a = r.p[x], b = r.q[x], d = r.s[x], lambda = r.m2[x];
+    // (b, lambda - a) and (lambda - d, b) are both eigenvectors; the longer one is the better conditioned.
+    float ex = b, ey = lambda - a;
+    if (std::abs(lambda - d) + std::abs(b) > std::abs(ex) + std::abs(ey)) {
+      ex = lambda - d;
+      ey = b;
+    }
+    if (ex == 0 && ey == 0) ex = 1;
+    return {ex, ey};
   }
 
  private:
-  void differences(SmoothedChannel& ch, int y) {
+  // Central differences of channel c at row y into cx_[c], cy_[c] (one-sided, halved, at the row's ends).
+  void differences(int c, int y) {
+    SmoothedChannel& ch = channels_[static_cast<std::size_t>(c)];
     const float* up = ch.row(y - 1);
     const float* down = ch.row(y + 1);
     const float* mid = ch.row(y);
-    for (int x = 0; x < w_; ++x) cy_[static_cast<std::size_t>(x)] = 0.5f * (down[x] - up[x]);
+    float* cx = cx_[static_cast<std::size_t>(c)].data();
+    float* cy = cy_[static_cast<std::size_t>(c)].data();
+    for (int x = 0; x < w_; ++x) cy[x] = 0.5f * (down[x] - up[x]);
     if (w_ == 1) {
-      cx_[0] = 0;
+      cx[0] = 0;
       return;
     }
-    cx_[0] = 0.5f * (mid[1] - mid[0]);
-    for (int x = 1; x < w_ - 1; ++x) cx_[static_cast<std::size_t>(x)] = 0.5f * (mid[x + 1] - mid[x - 1]);
-    cx_[static_cast<std::size_t>(w_ - 1)] = 0.5f * (mid[w_ - 1] - mid[w_ - 2]);
+    cx[0] = 0.5f * (mid[1] - mid[0]);
+    for (int x = 1; x < w_ - 1; ++x) cx[x] = 0.5f * (mid[x + 1] - mid[x - 1]);
+    cx[w_ - 1] = 0.5f * (mid[w_ - 1] - mid[w_ - 2]);
   }
 
   void compute(int y) {
     float* m2 = m2_.slot(y);
-    float* gx = gx_.slot(y);
-    float* gy = gy_.slot(y);
+    float* p = p_.slot(y);
+    float* q = q_.slot(y);
     if (is_signed_) {
-      differences(channels_[0], y);
+      differences(0, y);
+      const float* cx = cx_[0].data();
+      const float* cy = cy_[0].data();
       for (int x = 0; x < w_; ++x) {
-        const float a = cx_[static_cast<std::size_t>(x)], b = cy_[static_cast<std::size_t>(x)];
-        gx[x] = a;
-        gy[x] = b;
-        m2[x] = a * a + b * b;
+        const float gx = cx[x], gy = cy[x];
+        p[x] = gx;
+        q[x] = gy;
+        m2[x] = gx * gx + gy * gy;
       }
     } else {
-      std::fill(jxx_.begin(), jxx_.end(), 0.0f);
-      std::fill(jxy_.begin(), jxy_.end(), 0.0f);
-      std::fill(jyy_.begin(), jyy_.end(), 0.0f);
-      for (SmoothedChannel& ch : channels_) {
-        differences(ch, y);
-        for (std::size_t x = 0; x < jxx_.size(); ++x) {
-          jxx_[x] += cx_[x] * cx_[x];
-          jxy_[x] += cx_[x] * cy_[x];
-          jyy_[x] += cy_[x] * cy_[x];
-        }
+      float* s = s_.slot(y);
+      for (int c = 0; c < 3; ++c) differences(c, y);
+      const float *x0 = cx_[0].data(), *x1 = cx_[1].data(), *x2 = cx_[2].data();
+      const float *y0 = cy_[0].data(), *y1 = cy_[1].data(), *y2 = cy_[2].data();
+      float* root = root_.data();
+      for (int x = 0; x < w_; ++x) {
+        const float a = ((0.0f + x0[x] * x0[x]) + x1[x] * x1[x]) + x2[x] * x2[x];
+        const float b = ((0.0f + x0[x] * y0[x]) + x1[x] * y1[x]) + x2[x] * y2[x];
+        const float d = ((0.0f + y0[x] * y0[x]) + y1[x] * y1[x]) + y2[x] * y2[x];
+        const float half_diff = 0.5f * (a - d);
+        p[x] = a;
+        q[x] = b;
+        s[x] = d;
+        root[x] = half_diff * half_diff + b * b;
       }
       // Largest eigenvalue (a + d) / 2 + sqrt(((a - d) / 2)^2 + b^2); the root through Eigen's packet sqrt.
-      for (std::size_t x = 0; x < jxx_.size(); ++x) {
-        const float half_diff = 0.5f * (jxx_[x] - jyy_[x]);
-        cx_[x] = half_diff * half_diff + jxy_[x] * jxy_[x];
-      }
-      Eigen::Map<Eigen::ArrayXf> root(cx_.data(), w_);
-      root = root.sqrt();
-      for (int x = 0; x < w_; ++x) {
-        const auto i = static_cast<std::size_t>(x);
-        const float a = jxx_[i], b = jxy_[i], d = jyy_[i];
-        const float lambda = std::max(0.5f * (a + d) + cx_[i], 0.0f);
-        // (b, lambda - a) and (lambda - d, b) are both eigenvectors; the longer one is the better conditioned.
-        float ex = b, ey = lambda - a;
-        if (std::abs(lambda - d) + std::abs(b) > std::abs(ex) + std::abs(ey)) {
-          ex = lambda - d;
-          ey = b;
-        }
-        if (ex == 0 && ey == 0) ex = 1;
-        m2[x] = lambda;
-        gx[x] = ex;
-        gy[x] = ey;
-      }
+      Eigen::Map<Eigen::ArrayXf> r(root, w_);
+      r = r.sqrt();
+      for (int x = 0; x < w_; ++x) m2[x] = std::max(0.5f * (p[x] + s[x]) + root[x], 0.0f);
     }
     m2_.mark(y);
   }
@@ -220,8 +229,9 @@ class GradientRows {
   bool is_signed_;
   std::vector<float> taps_;
   std::vector<SmoothedChannel> channels_;
-  RowRing m2_, gx_, gy_;
-  std::vector<float> cx_, cy_, jxx_, jxy_, jyy_;
+  RowRing m2_, p_, q_, s_;
+  std::vector<std::vector<float>> cx_, cy_;  // per channel, the differences of the row being computed
+  std::vector<float> root_;
 };
 
 Image<float> magnitude_image(GradientRows& g) {
@@ -266,6 +276,8 @@ struct EdgePoints {
 EdgePoints edge_points(GradientRows& g, float low) {
   const int w = g.width(), h = g.height();
   const float low2 = low * low;
+  // m >= low^2 and m > 0 (a zero gradient has no direction) in one test.
+  const float threshold = std::max(low2, std::numeric_limits<float>::denorm_min());
   EdgePoints out;
   out.row_start.reserve(static_cast<std::size_t>(h) + 1);
   for (int y = 0; y < h; ++y) {
@@ -275,9 +287,18 @@ EdgePoints edge_points(GradientRows& g, float low) {
     const float* down = g.row(y + 1).m2;
     const float* m2 = mid.m2;
     for (int x = 0; x < w; ++x) {
+      // Whole blocks below the threshold are skipped by a count that vectorises.
+      if ((x & 15) == 0 && x + 16 <= w) {
+        int count = 0;
+        for (int j = 0; j < 16; ++j) count += m2[x + j] >= threshold;
+        if (count == 0) {
+          x += 15;
+          continue;
+        }
+      }
       const float m = m2[x];
-      if (!(m >= low2) || m <= 0) continue;
-      const float gx = mid.gx[x], gy = mid.gy[x];
+      if (!(m >= threshold)) continue;
+      const auto [gx, gy] = g.direction(mid, x);
       const bool is_along_x = std::abs(gx) >= std::abs(gy);
       // Neighbours before (a) and after (c) along the axis; a strict maximum on one side so that a
       // plateau of two equal pixels gives one point.
