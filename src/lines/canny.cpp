@@ -265,6 +265,13 @@ struct EdgePoints {
   }
 };
 
+// Whether one of the 16 values from m is >= t (a count: compares and adds in SSE registers).
+bool is_any_at_least(const float* m, float t) {
+  int count = 0;
+  for (int j = 0; j < 16; ++j) count += m[j] >= t;
+  return count != 0;
+}
+
 // Non-maximum suppression and Devernay's sub-pixel fit along the gradient's dominant axis (Devernay 1995, as
 // in von Gioi and Randall's 2017 Canny/Devernay): a pixel is an edge point when its magnitude is a maximum
 // among its two neighbours along x (|gx| >= |gy|) or along y, and the point moves along that axis to the
@@ -288,13 +295,9 @@ EdgePoints edge_points(GradientRows& g, float low) {
     const float* m2 = mid.m2;
     for (int x = 0; x < w; ++x) {
       // Whole blocks below the threshold are skipped by a count that vectorises.
-      if ((x & 15) == 0 && x + 16 <= w) {
-        int count = 0;
-        for (int j = 0; j < 16; ++j) count += m2[x + j] >= threshold;
-        if (count == 0) {
-          x += 15;
-          continue;
-        }
+      if ((x & 15) == 0 && x + 16 <= w && !is_any_at_least(m2 + x, threshold)) {
+        x += 15;
+        continue;
       }
       const float m = m2[x];
       if (!(m >= threshold)) continue;
