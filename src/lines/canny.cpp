@@ -76,8 +76,8 @@ class SmoothedChannel {
  public:
   SmoothedChannel(const float* base, int stride, int w, int h, const std::vector<float>& taps)
       : base_(base), stride_(stride), w_(w), h_(h), r_(static_cast<int>(taps.size() / 2)), taps_(taps),
-        across_(w, 2 * r_ + 3), smoothed_(w, 4), pad_(static_cast<std::size_t>(w + 2 * r_)),
-        rows_(taps.size()), pad_rows_(taps.size()) {}
+        across_(w, 2 * r_ + 3), smoothed_(w, 4), pad_(stride == 1 ? 0 : static_cast<std::size_t>(w)),
+        ends_(static_cast<std::size_t>(std::min(w, 2 * r_ + 1) + 2 * r_)), rows_(taps.size()), rows_x_(taps.size()) {}
 
   // The smoothed row clamp(y).
   const float* row(int y) {
@@ -91,39 +91,52 @@ class SmoothedChannel {
   }
 
  private:
-  // Source row y smoothed along x: the row padded with r clamped values each side, then the taps.
+  // Source row y smoothed along x, edges clamped. One channel reads the interior straight from the image and
+  // pads only the r pixels at each end (copying whole rows into a padded one took 15 % of the time).
   const float* along_x(int y) {
     float* out = across_.slot(y);
     if (across_.holds(y)) return out;
     const float* src = base_ + static_cast<std::ptrdiff_t>(y) * w_ * stride_;
-    float* pad = pad_.data();
-    float* mid = pad + r_;
-    if (stride_ == 1) {
-      std::copy(src, src + w_, mid);
-    } else {
-      for (int x = 0; x < w_; ++x) mid[x] = src[static_cast<std::ptrdiff_t>(x) * stride_];
+    const float* row = src;
+    if (stride_ != 1) {
+      float* gathered = pad_.data();
+      for (int x = 0; x < w_; ++x) gathered[x] = src[static_cast<std::ptrdiff_t>(x) * stride_];
+      row = gathered;
     }
     // Not finite: all exponent bits set. An or over the row vectorises; the pixel is looked for only then.
     std::uint32_t is_bad = 0;
-    for (int x = 0; x < w_; ++x) is_bad |= (std::bit_cast<std::uint32_t>(mid[x]) & 0x7f800000u) == 0x7f800000u;
+    for (int x = 0; x < w_; ++x) is_bad |= (std::bit_cast<std::uint32_t>(row[x]) & 0x7f800000u) == 0x7f800000u;
     if (is_bad) {
-      const int x = static_cast<int>(std::find_if(mid, mid + w_, [](float v) { return !std::isfinite(v); }) - mid);
+      const int x = static_cast<int>(std::find_if(row, row + w_, [](float v) { return !std::isfinite(v); }) - row);
       throw Error("canny: pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") is not finite");
     }
-    std::fill(pad, mid, mid[0]);
-    std::fill(mid + w_, mid + w_ + r_, mid[w_ - 1]);
-    for (int k = 0; k <= 2 * r_; ++k) pad_rows_[static_cast<std::size_t>(k)] = pad + k;
-    convolve(pad_rows_.data(), taps_.data(), 2 * r_ + 1, w_, out);
+    if (w_ > 2 * r_) {
+      for (int k = 0; k <= 2 * r_; ++k) rows_x_[static_cast<std::size_t>(k)] = row + k;
+      convolve(rows_x_.data(), taps_.data(), 2 * r_ + 1, w_ - 2 * r_, out + r_);
+      clamped_span(row, 0, r_, out);
+      clamped_span(row, w_ - r_, r_, out);
+    } else {
+      clamped_span(row, 0, w_, out);
+    }
     across_.mark(y);
     return out;
+  }
+
+  // out[x0 .. x0 + n) of the row smoothed along x, from a copy of row[clamp(x0 - r .. x0 + n + r)].
+  void clamped_span(const float* row, int x0, int n, float* out) {
+    float* pad = ends_.data();
+    for (int j = 0; j < n + 2 * r_; ++j) pad[j] = row[std::clamp(x0 + j - r_, 0, w_ - 1)];
+    for (int k = 0; k <= 2 * r_; ++k) rows_x_[static_cast<std::size_t>(k)] = pad + k;
+    convolve(rows_x_.data(), taps_.data(), 2 * r_ + 1, n, out + x0);
   }
 
   const float* base_;
   int stride_, w_, h_, r_;
   std::vector<float> taps_;
   RowRing across_, smoothed_;
-  std::vector<float> pad_;
-  std::vector<const float*> rows_, pad_rows_;  // the convolutions' input rows: along y, along x
+  std::vector<float> pad_;   // the channel's row gathered (three channels)
+  std::vector<float> ends_;  // a clamped copy of a row's end
+  std::vector<const float*> rows_, rows_x_;  // the convolutions' input rows: along y, along x
 };
 
 // The detector's gradient, row by row: squared magnitude m2 per pixel and what gives the direction. One
