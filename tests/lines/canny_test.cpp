@@ -315,3 +315,15 @@ TEST_CASE("An empty or flat image gives no chains", "[canny]") {
   CHECK(siv::canny_chains(Image<float>(40, 30, 3.0f), CannyParams{}).empty());
   CHECK(siv::canny_chains(Image<Vector3f>(40, 30, Vector3f(0, 0, 1)), CannyParams{}).empty());
 }
+
+TEST_CASE("A pixel that is not finite is refused naming the pixel", "[canny]") {
+  for (const int x : {0, 5, 39}) {
+    Image<float> depth(40, 30, 1.0f);
+    depth(x, 7) = std::numeric_limits<float>::quiet_NaN();
+    depth(x, 20) = std::numeric_limits<float>::infinity();  // a later row: the first one in scan order is named
+    CHECK_THROWS_WITH(siv::canny_chains(depth, CannyParams{}), Catch::Contains("(" + std::to_string(x) + ", 7)"));
+    Image<Vector3f> normal(40, 30, Vector3f(0, 0, -1));
+    normal(x, 9).y() = -std::numeric_limits<float>::infinity();
+    CHECK_THROWS_WITH(siv::canny_chains(normal, CannyParams{}), Catch::Contains("(" + std::to_string(x) + ", 9)"));
+  }
+}
