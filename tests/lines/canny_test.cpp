@@ -316,7 +316,7 @@ TEST_CASE("An empty or flat image gives no chains", "[canny]") {
   CHECK(siv::canny_chains(Image<Vector3f>(40, 30, Vector3f(0, 0, 1)), CannyParams{}).empty());
 }
 
-TEST_CASE("A pixel that is not finite is refused naming the pixel", "[canny]") {
+TEST_CASE("Canny refuses a pixel that is not finite, naming the pixel", "[canny]") {
   for (const int x : {0, 5, 39}) {
     Image<float> depth(40, 30, 1.0f);
     depth(x, 7) = std::numeric_limits<float>::quiet_NaN();
