@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -48,6 +50,25 @@ struct RowRing {
   void mark(int y) { tag[static_cast<std::size_t>(y % static_cast<int>(tag.size()))] = y; }
 };
 
+// out[x] = sum over k of taps[k] * rows[k][x], k = 0 .. n - 1, summed from 0 in the order of k: the same
+// operations for every x however the loop is blocked, so the result does not depend on the blocking. Blocks
+// of 16 pixels keep their sums in four SSE registers across the taps (taps outer over whole rows loaded and
+// stored the sums once per tap).
+void convolve(const float* const* rows, const float* taps, int n, int w, float* out) {
+  using Block = Eigen::Array<float, 16, 1>;
+  int x = 0;
+  for (; x + 16 <= w; x += 16) {
+    Block sum = Block::Zero();
+    for (int k = 0; k < n; ++k) sum += taps[k] * Eigen::Map<const Block>(rows[k] + x);
+    Eigen::Map<Block>(out + x) = sum;
+  }
+  for (; x < w; ++x) {
+    float sum = 0.0f;
+    for (int k = 0; k < n; ++k) sum += taps[k] * rows[k][x];
+    out[x] = sum;
+  }
+}
+
 // One channel of the image, Gaussian-smoothed row by row (separable, edges clamped: the border pixel
 // repeats), streamed so that only 2r + 3 rows are held: no image-sized buffers (fresh memory costs more
 // than the arithmetic here: 16 MB of new pages took 17 ms on the 2-core test machine).
@@ -55,139 +76,164 @@ class SmoothedChannel {
  public:
   SmoothedChannel(const float* base, int stride, int w, int h, const std::vector<float>& taps)
       : base_(base), stride_(stride), w_(w), h_(h), r_(static_cast<int>(taps.size() / 2)), taps_(taps),
-        across_(w, 2 * r_ + 3), smoothed_(w, 4), pad_(static_cast<std::size_t>(w + 2 * r_)) {}
+        across_(w, 2 * r_ + 3), smoothed_(w, 4), pad_(stride == 1 ? 0 : static_cast<std::size_t>(w)),
+        ends_(static_cast<std::size_t>(std::min(w, 2 * r_ + 1) + 2 * r_)), rows_(taps.size()), rows_x_(taps.size()) {}
 
   // The smoothed row clamp(y).
   const float* row(int y) {
     y = std::clamp(y, 0, h_ - 1);
     float* out = smoothed_.slot(y);
     if (smoothed_.holds(y)) return out;
-    std::fill(out, out + w_, 0.0f);
-    for (int k = 0; k <= 2 * r_; ++k) {
-      const float t = taps_[static_cast<std::size_t>(k)];
-      const float* src = along_x(std::clamp(y + k - r_, 0, h_ - 1));
-      for (int x = 0; x < w_; ++x) out[x] += t * src[x];
-    }
+    for (int k = 0; k <= 2 * r_; ++k) rows_[static_cast<std::size_t>(k)] = along_x(std::clamp(y + k - r_, 0, h_ - 1));
+    convolve(rows_.data(), taps_.data(), 2 * r_ + 1, w_, out);
     smoothed_.mark(y);
     return out;
   }
 
  private:
-  // Source row y smoothed along x: the row padded with r clamped values each side, taps outer, pixels inner.
+  // Source row y smoothed along x, edges clamped. One channel reads the interior straight from the image and
+  // pads only the r pixels at each end (copying whole rows into a padded one took 15 % of the time).
   const float* along_x(int y) {
     float* out = across_.slot(y);
     if (across_.holds(y)) return out;
     const float* src = base_ + static_cast<std::ptrdiff_t>(y) * w_ * stride_;
-    for (int i = 0; i < w_ + 2 * r_; ++i) {
-      const float value = src[static_cast<std::ptrdiff_t>(std::clamp(i - r_, 0, w_ - 1)) * stride_];
-      if (!std::isfinite(value))
-        throw Error("canny: pixel (" + std::to_string(std::clamp(i - r_, 0, w_ - 1)) + ", " + std::to_string(y) +
-                    ") is not finite");
-      pad_[static_cast<std::size_t>(i)] = value;
+    const float* row = src;
+    if (stride_ != 1) {
+      float* gathered = pad_.data();
+      for (int x = 0; x < w_; ++x) gathered[x] = src[static_cast<std::ptrdiff_t>(x) * stride_];
+      row = gathered;
     }
-    std::fill(out, out + w_, 0.0f);
-    for (int k = 0; k <= 2 * r_; ++k) {
-      const float t = taps_[static_cast<std::size_t>(k)];
-      const float* p = pad_.data() + k;
-      for (int x = 0; x < w_; ++x) out[x] += t * p[x];
+    // Not finite: all exponent bits set. An or over the row vectorises; the pixel is looked for only then.
+    std::uint32_t is_bad = 0;
+    for (int x = 0; x < w_; ++x) is_bad |= (std::bit_cast<std::uint32_t>(row[x]) & 0x7f800000u) == 0x7f800000u;
+    if (is_bad) {
+      const int x = static_cast<int>(std::find_if(row, row + w_, [](float v) { return !std::isfinite(v); }) - row);
+      throw Error("canny: pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") is not finite");
+    }
+    if (w_ > 2 * r_) {
+      for (int k = 0; k <= 2 * r_; ++k) rows_x_[static_cast<std::size_t>(k)] = row + k;
+      convolve(rows_x_.data(), taps_.data(), 2 * r_ + 1, w_ - 2 * r_, out + r_);
+      clamped_span(row, 0, r_, out);
+      clamped_span(row, w_ - r_, r_, out);
+    } else {
+      clamped_span(row, 0, w_, out);
     }
     across_.mark(y);
     return out;
+  }
+
+  // out[x0 .. x0 + n) of the row smoothed along x, from a copy of row[clamp(x0 - r .. x0 + n + r)].
+  void clamped_span(const float* row, int x0, int n, float* out) {
+    float* pad = ends_.data();
+    for (int j = 0; j < n + 2 * r_; ++j) pad[j] = row[std::clamp(x0 + j - r_, 0, w_ - 1)];
+    for (int k = 0; k <= 2 * r_; ++k) rows_x_[static_cast<std::size_t>(k)] = pad + k;
+    convolve(rows_x_.data(), taps_.data(), 2 * r_ + 1, n, out + x0);
   }
 
   const float* base_;
   int stride_, w_, h_, r_;
   std::vector<float> taps_;
   RowRing across_, smoothed_;
-  std::vector<float> pad_;
+  std::vector<float> pad_;   // the channel's row gathered (three channels)
+  std::vector<float> ends_;  // a clamped copy of a row's end
+  std::vector<const float*> rows_, rows_x_;  // the convolutions' input rows: along y, along x
 };
 
-// The detector's gradient, row by row: squared magnitude m2 and a direction (gx, gy) per pixel. One channel:
-// central differences of the smoothed image, image units per px, m2 = gx^2 + gy^2. Three channels: the
-// structure tensor summed over channels (Di Zenzo 1986), m2 its largest eigenvalue and (gx, gy) that
-// eigenvector (unnormalised; its sign is arbitrary).
+// The detector's gradient, row by row: squared magnitude m2 per pixel and what gives the direction. One
+// channel: central differences (gx, gy) of the smoothed image, image units per px, m2 = gx^2 + gy^2. Three
+// channels: the structure tensor [a b; b d] summed over channels (Di Zenzo 1986), m2 its largest eigenvalue;
+// the direction, that eigenvector, is computed by `direction` only where NMS asks (a few pixels in a hundred;
+// computed on every pixel, the gradient step was 40 % of the three-channel time under perf).
 class GradientRows {
  public:
   GradientRows(const float* base, int channels, int w, int h, double sigma_px)
-      : w_(w), h_(h), is_signed_(channels == 1), taps_(gaussian_taps(sigma_px)), m2_(w, 4), gx_(w, 4), gy_(w, 4),
-        cx_(static_cast<std::size_t>(w)), cy_(static_cast<std::size_t>(w)), jxx_(cx_), jxy_(cx_), jyy_(cx_) {
+      : w_(w), h_(h), is_signed_(channels == 1), taps_(gaussian_taps(sigma_px)), m2_(w, 4), p_(w, 4), q_(w, 4),
+        s_(is_signed_ ? 0 : w, 4), cx_(static_cast<std::size_t>(channels), std::vector<float>(static_cast<std::size_t>(w))),
+        cy_(cx_), root_(static_cast<std::size_t>(w)) {
     for (int c = 0; c < channels; ++c) channels_.emplace_back(base + c, channels, w, h, taps_);
   }
   int width() const { return w_; }
   int height() const { return h_; }
   bool is_signed() const { return is_signed_; }
 
-  // Row clamp(y) of m2, gx, gy.
+  // Row clamp(y): m2, and (gx, gy) in (p, q) for one channel, the tensor's (a, b, d) in (p, q, s) for three.
   struct Row {
-    const float *m2, *gx, *gy;
+    const float *m2, *p, *q, *s;
   };
   Row row(int y) {
     y = std::clamp(y, 0, h_ - 1);
     if (!m2_.holds(y)) compute(y);
-    return {m2_.slot(y), gx_.slot(y), gy_.slot(y)};
+    return {m2_.slot(y), p_.slot(y), q_.slot(y), is_signed_ ? nullptr : s_.slot(y)};
+  }
+
+  // The gradient direction (gx, gy) at pixel x of `r`, not normalised; for three channels the eigenvector of
+  // the largest eigenvalue (its sign is arbitrary).
+  std::array<float, 2> direction(const Row& r, int x) const {
+    if (is_signed_) return {r.p[x], r.q[x]};
+    const float a = r.p[x], b = r.q[x], d = r.s[x], lambda = r.m2[x];
+    // (b, lambda - a) and (lambda - d, b) are both eigenvectors; the longer one is the better conditioned.
+    float ex = b, ey = lambda - a;
+    if (std::abs(lambda - d) + std::abs(b) > std::abs(ex) + std::abs(ey)) {
+      ex = lambda - d;
+      ey = b;
+    }
+    if (ex == 0 && ey == 0) ex = 1;
+    return {ex, ey};
   }
 
  private:
-  void differences(SmoothedChannel& ch, int y) {
+  // Central differences of channel c at row y into cx_[c], cy_[c] (one-sided, halved, at the row's ends).
+  void differences(int c, int y) {
+    SmoothedChannel& ch = channels_[static_cast<std::size_t>(c)];
     const float* up = ch.row(y - 1);
     const float* down = ch.row(y + 1);
     const float* mid = ch.row(y);
-    for (int x = 0; x < w_; ++x) cy_[static_cast<std::size_t>(x)] = 0.5f * (down[x] - up[x]);
+    float* cx = cx_[static_cast<std::size_t>(c)].data();
+    float* cy = cy_[static_cast<std::size_t>(c)].data();
+    for (int x = 0; x < w_; ++x) cy[x] = 0.5f * (down[x] - up[x]);
     if (w_ == 1) {
-      cx_[0] = 0;
+      cx[0] = 0;
       return;
     }
-    cx_[0] = 0.5f * (mid[1] - mid[0]);
-    for (int x = 1; x < w_ - 1; ++x) cx_[static_cast<std::size_t>(x)] = 0.5f * (mid[x + 1] - mid[x - 1]);
-    cx_[static_cast<std::size_t>(w_ - 1)] = 0.5f * (mid[w_ - 1] - mid[w_ - 2]);
+    cx[0] = 0.5f * (mid[1] - mid[0]);
+    for (int x = 1; x < w_ - 1; ++x) cx[x] = 0.5f * (mid[x + 1] - mid[x - 1]);
+    cx[w_ - 1] = 0.5f * (mid[w_ - 1] - mid[w_ - 2]);
   }
 
   void compute(int y) {
     float* m2 = m2_.slot(y);
-    float* gx = gx_.slot(y);
-    float* gy = gy_.slot(y);
+    float* p = p_.slot(y);
+    float* q = q_.slot(y);
     if (is_signed_) {
-      differences(channels_[0], y);
+      differences(0, y);
+      const float* cx = cx_[0].data();
+      const float* cy = cy_[0].data();
       for (int x = 0; x < w_; ++x) {
-        const float a = cx_[static_cast<std::size_t>(x)], b = cy_[static_cast<std::size_t>(x)];
-        gx[x] = a;
-        gy[x] = b;
-        m2[x] = a * a + b * b;
+        const float gx = cx[x], gy = cy[x];
+        p[x] = gx;
+        q[x] = gy;
+        m2[x] = gx * gx + gy * gy;
       }
     } else {
-      std::fill(jxx_.begin(), jxx_.end(), 0.0f);
-      std::fill(jxy_.begin(), jxy_.end(), 0.0f);
-      std::fill(jyy_.begin(), jyy_.end(), 0.0f);
-      for (SmoothedChannel& ch : channels_) {
-        differences(ch, y);
-        for (std::size_t x = 0; x < jxx_.size(); ++x) {
-          jxx_[x] += cx_[x] * cx_[x];
-          jxy_[x] += cx_[x] * cy_[x];
-          jyy_[x] += cy_[x] * cy_[x];
-        }
+      float* s = s_.slot(y);
+      for (int c = 0; c < 3; ++c) differences(c, y);
+      const float *x0 = cx_[0].data(), *x1 = cx_[1].data(), *x2 = cx_[2].data();
+      const float *y0 = cy_[0].data(), *y1 = cy_[1].data(), *y2 = cy_[2].data();
+      float* root = root_.data();
+      for (int x = 0; x < w_; ++x) {
+        const float a = ((0.0f + x0[x] * x0[x]) + x1[x] * x1[x]) + x2[x] * x2[x];
+        const float b = ((0.0f + x0[x] * y0[x]) + x1[x] * y1[x]) + x2[x] * y2[x];
+        const float d = ((0.0f + y0[x] * y0[x]) + y1[x] * y1[x]) + y2[x] * y2[x];
+        const float half_diff = 0.5f * (a - d);
+        p[x] = a;
+        q[x] = b;
+        s[x] = d;
+        root[x] = half_diff * half_diff + b * b;
       }
       // Largest eigenvalue (a + d) / 2 + sqrt(((a - d) / 2)^2 + b^2); the root through Eigen's packet sqrt.
-      for (std::size_t x = 0; x < jxx_.size(); ++x) {
-        const float half_diff = 0.5f * (jxx_[x] - jyy_[x]);
-        cx_[x] = half_diff * half_diff + jxy_[x] * jxy_[x];
-      }
-      Eigen::Map<Eigen::ArrayXf> root(cx_.data(), w_);
-      root = root.sqrt();
-      for (int x = 0; x < w_; ++x) {
-        const auto i = static_cast<std::size_t>(x);
-        const float a = jxx_[i], b = jxy_[i], d = jyy_[i];
-        const float lambda = std::max(0.5f * (a + d) + cx_[i], 0.0f);
-        // (b, lambda - a) and (lambda - d, b) are both eigenvectors; the longer one is the better conditioned.
-        float ex = b, ey = lambda - a;
-        if (std::abs(lambda - d) + std::abs(b) > std::abs(ex) + std::abs(ey)) {
-          ex = lambda - d;
-          ey = b;
-        }
-        if (ex == 0 && ey == 0) ex = 1;
-        m2[x] = lambda;
-        gx[x] = ex;
-        gy[x] = ey;
-      }
+      Eigen::Map<Eigen::ArrayXf> r(root, w_);
+      r = r.sqrt();
+      for (int x = 0; x < w_; ++x) m2[x] = std::max(0.5f * (p[x] + s[x]) + root[x], 0.0f);
     }
     m2_.mark(y);
   }
@@ -196,8 +242,9 @@ class GradientRows {
   bool is_signed_;
   std::vector<float> taps_;
   std::vector<SmoothedChannel> channels_;
-  RowRing m2_, gx_, gy_;
-  std::vector<float> cx_, cy_, jxx_, jxy_, jyy_;
+  RowRing m2_, p_, q_, s_;
+  std::vector<std::vector<float>> cx_, cy_;  // per channel, the differences of the row being computed
+  std::vector<float> root_;
 };
 
 Image<float> magnitude_image(GradientRows& g) {
@@ -231,6 +278,13 @@ struct EdgePoints {
   }
 };
 
+// Whether one of the 16 values from m is >= t (a count: compares and adds in SSE registers).
+bool is_any_at_least(const float* m, float t) {
+  int count = 0;
+  for (int j = 0; j < 16; ++j) count += m[j] >= t;
+  return count != 0;
+}
+
 // Non-maximum suppression and Devernay's sub-pixel fit along the gradient's dominant axis (Devernay 1995, as
 // in von Gioi and Randall's 2017 Canny/Devernay): a pixel is an edge point when its magnitude is a maximum
 // among its two neighbours along x (|gx| >= |gy|) or along y, and the point moves along that axis to the
@@ -242,6 +296,8 @@ struct EdgePoints {
 EdgePoints edge_points(GradientRows& g, float low) {
   const int w = g.width(), h = g.height();
   const float low2 = low * low;
+  // m >= low^2 and m > 0 (a zero gradient has no direction) in one test.
+  const float threshold = std::max(low2, std::numeric_limits<float>::denorm_min());
   EdgePoints out;
   out.row_start.reserve(static_cast<std::size_t>(h) + 1);
   for (int y = 0; y < h; ++y) {
@@ -251,9 +307,14 @@ EdgePoints edge_points(GradientRows& g, float low) {
     const float* down = g.row(y + 1).m2;
     const float* m2 = mid.m2;
     for (int x = 0; x < w; ++x) {
+      // Whole blocks below the threshold are skipped by a count that vectorises.
+      if ((x & 15) == 0 && x + 16 <= w && !is_any_at_least(m2 + x, threshold)) {
+        x += 15;
+        continue;
+      }
       const float m = m2[x];
-      if (!(m >= low2) || m <= 0) continue;
-      const float gx = mid.gx[x], gy = mid.gy[x];
+      if (!(m >= threshold)) continue;
+      const auto [gx, gy] = g.direction(mid, x);
       const bool is_along_x = std::abs(gx) >= std::abs(gy);
       // Neighbours before (a) and after (c) along the axis; a strict maximum on one side so that a
       // plateau of two equal pixels gives one point.
