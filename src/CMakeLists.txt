@@ -42,6 +42,7 @@ add_library(siv_core STATIC
   npr/shading.cpp
   npr/outline.cpp
   npr/label_region.cpp
+  npr/placement_checks.cpp
   npr/hatching.cpp
   npr/stipple.cpp
   npr/copperplate.cpp

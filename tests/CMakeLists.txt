@@ -40,6 +40,7 @@ add_executable(siv_tests
   lines/waviness_test.cpp
   support/test_paths.cpp
   support/test_volumes.cpp
+  support/test_gbuffers.cpp
 )
 target_include_directories(siv_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(siv_tests PRIVATE siv_core nlohmann_json::nlohmann_json siv_warnings Catch2::Catch2WithMain PNG::PNG TIFF::TIFF ZLIB::ZLIB)

@@ -137,39 +137,23 @@ Illustration illustrate(GBuffers gbuffers, const Segmentation& segmentation, con
     out.techniques.push_back({layer.name, layer_ink_image(layer, camera.width_px, camera.height_px, px_per_pt)});
     out.drawing.layers.push_back(std::move(layer));
   };
-  for (const int label : drawn) {
-    const LabelStyle ls = style.label_style(label);
-    if (!ls.copperplate) continue;
-    CopperplateParams p = *ls.copperplate;
-    p.seed = style.seed;
-    add_line_layer(for_label(label, [&] {
-      return copperplate_layer(out.gbuffers, camera, out.light, static_cast<std::uint8_t>(label), p, page_mm_per_px,
-                               layer_name(style, segmentation, label, "copperplate"));
-    }));
-  }
-  report("copper plate", 1);
-  for (const int label : drawn) {
-    const LabelStyle ls = style.label_style(label);
-    if (!ls.hatching) continue;
-    HatchingParams p = *ls.hatching;
-    p.seed = style.seed;
-    add_line_layer(for_label(label, [&] {
-      return hatching_layer(out.gbuffers, camera, out.light, static_cast<std::uint8_t>(label), p, page_mm_per_px,
-                            layer_name(style, segmentation, label, "hatching"));
-    }));
-  }
-  report("hatching", 1);
-  for (const int label : drawn) {
-    const LabelStyle ls = style.label_style(label);
-    if (!ls.stipple) continue;
-    StippleParams p = *ls.stipple;
-    p.seed = style.seed;
-    add_line_layer(for_label(label, [&] {
-      return stipple_layer(out.gbuffers, camera, out.light, static_cast<std::uint8_t>(label), p, page_mm_per_px,
-                           layer_name(style, segmentation, label, "stipple"));
-    }));
-  }
-  report("stippling", 1);
+  // The seeded techniques take the style's seed; each runs over every label that has it.
+  const auto add_seeded = [&](auto LabelStyle::*technique, const char* name, const char* stage, const auto& make_layer) {
+    for (const int label : drawn) {
+      const LabelStyle ls = style.label_style(label);
+      if (!(ls.*technique)) continue;
+      auto p = *(ls.*technique);
+      p.seed = style.seed;
+      add_line_layer(for_label(label, [&] {
+        return make_layer(out.gbuffers, camera, out.light, static_cast<std::uint8_t>(label), p, page_mm_per_px,
+                          layer_name(style, segmentation, label, name));
+      }));
+    }
+    report(stage, 1);
+  };
+  add_seeded(&LabelStyle::copperplate, "copperplate", "copper plate", copperplate_layer);
+  add_seeded(&LabelStyle::hatching, "hatching", "hatching", hatching_layer);
+  add_seeded(&LabelStyle::stipple, "stipple", "stippling", stipple_layer);
 
   // Outlines: edges found once over the whole image, then each label keeps the pieces in front of it.
   const bool any_outline = std::any_of(drawn.begin(), drawn.end(), [&](int l) { return style.label_style(l).outline.has_value(); });

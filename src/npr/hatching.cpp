@@ -14,6 +14,7 @@
 #include "core/checks.h"
 #include "core/error.h"
 #include "core/rng.h"
+#include "npr/placement_checks.h"
 #include "npr/silhouette.h"
 
 namespace siv {
@@ -24,7 +25,6 @@ using V2 = Eigen::Vector2d;
 using V3 = Eigen::Vector3d;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kMaxGridPoints = 2e7;  // refuse a spacing that would make more candidate points than this
 
 // The light at a point's pixel, NaN read as fully lit (no strokes).
 double light_at(const LightMap& light, int x, int y) {
@@ -112,23 +112,16 @@ CurvatureDirection principal_direction(const GBuffers& g, const Camera& camera, 
 Layer hatching_layer(const GBuffers& g, const Camera& camera, const LightMap& light, std::uint8_t label,
                      const HatchingParams& p, double page_mm_per_px, std::string name) {
   check_hatching_params(p);
-  require_above(page_mm_per_px, 0, std::numeric_limits<double>::max(), {}, "page_mm_per_px");
-  if (label == 0) throw Error("hatching_layer: label 0 means no hit and has no hatching");
+  check_placement_inputs(g, light, label, page_mm_per_px, "hatching_layer", "hatching");
   const int w = g.width(), h = g.height();
-  if (light.blurred.width() != w || light.blurred.height() != h)
-    throw Error("hatching_layer: the blurred light map is " + std::to_string(light.blurred.width()) + " x " +
-                std::to_string(light.blurred.height()) + ", the G-buffers are " + std::to_string(w) + " x " +
-                std::to_string(h));
   Layer layer;
   layer.name = std::move(name);
   const auto labels = g.label.pixels();
   if (std::find(labels.begin(), labels.end(), label) == labels.end()) return layer;
 
   const double spacing_px = p.spacing_mm / page_mm_per_px, length_px = p.length_mm / page_mm_per_px;
+  check_grid_size(w, h, p.spacing_mm, spacing_px, "hatching.spacing_mm");
   const double nx = std::ceil(w / spacing_px), ny = std::ceil(h / spacing_px);
-  if (nx * ny > kMaxGridPoints)
-    throw InputError({}, "hatching.spacing_mm", "spacing " + std::to_string(p.spacing_mm) + " mm is " + std::to_string(spacing_px) +
-                                                          " G-buffer px: more than 2e7 grid points on this page (the grid covers the whole G-buffer)");
   const LabelRegion region(g, label, std::clamp(0.5 * length_px, 2.0, 64.0));
   if (region.is_empty()) return layer;
   const Eigen::Quaterniond camera_from_world = camera.world_from_camera.conjugate();

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "npr/label_region.h"
+#include "npr/placement_checks.h"
 
 namespace siv {
 
@@ -20,7 +21,6 @@ namespace {
 
 using V2 = Eigen::Vector2d;
 
-constexpr double kMaxGridPoints = 2e7;
 constexpr double kMinFraction = 0.02;     // floor of f in the repulsion radius (bounds the search)
 constexpr double kHexSpacing = 1.0746;    // sqrt(2 / sqrt(3)): neighbour distance of a hexagonal lattice of density 1
 
@@ -57,23 +57,16 @@ double stipple_density_fraction(const StippleParams& p, double light) {
 Layer stipple_layer(const GBuffers& g, const Camera& /*camera*/, const LightMap& light, std::uint8_t label,
                     const StippleParams& p, double page_mm_per_px, std::string name) {
   check_stipple_params(p);
-  require_above(page_mm_per_px, 0, std::numeric_limits<double>::max(), {}, "page_mm_per_px");
-  if (label == 0) throw Error("stipple_layer: label 0 means no hit and has no stippling");
+  check_placement_inputs(g, light, label, page_mm_per_px, "stipple_layer", "stippling");
   const int w = g.width(), h = g.height();
-  if (light.blurred.width() != w || light.blurred.height() != h)
-    throw Error("stipple_layer: the blurred light map is " + std::to_string(light.blurred.width()) + " x " +
-                std::to_string(light.blurred.height()) + ", the G-buffers are " + std::to_string(w) + " x " +
-                std::to_string(h));
   Layer layer;
   layer.name = std::move(name);
   const auto labels = g.label.pixels();
   if (std::find(labels.begin(), labels.end(), label) == labels.end()) return layer;
 
   const double s_px = p.spacing_mm / page_mm_per_px;
+  check_grid_size(w, h, p.spacing_mm, s_px, "stipple.spacing_mm");
   const double nx = std::ceil(w / s_px), ny = std::ceil(h / s_px);
-  if (nx * ny > kMaxGridPoints)
-    throw InputError({}, "stipple.spacing_mm", "spacing " + std::to_string(p.spacing_mm) + " mm is " + std::to_string(s_px) +
-                                                          " G-buffer px: more than 2e7 grid points on this page (the grid covers the whole G-buffer)");
   const LabelRegion region(g, label, std::clamp(s_px, 2.0, 64.0));
   if (region.is_empty()) return layer;
   auto fraction_at = [&](const V2& q) {

@@ -135,23 +135,6 @@ void read_light(const Reader& r, const json& v, Style& s) {
   require_in(s.light_blur_sigma_mm, 0, 20, r.file, "light.blur_sigma_mm");
 }
 
-// A technique: an object of its parameters, or false (off).
-std::optional<ShadingLabelParams> read_shading_technique(const Reader& r, const json& v,
-                                                         const std::string& path) {
-  if (v.is_boolean()) {
-    if (!v.get<bool>()) return std::nullopt;
-    r.fail(path,
-           "must be an object of parameters or false, found true (write {} for the default parameters)");
-  }
-  if (!v.is_object())
-    r.fail(path, std::string("must be an object of parameters or false, found ") + Reader::type_name(v));
-  r.only_keys(v, path, {"threshold"});
-  ShadingLabelParams p;
-  r.read_number(v, path, "threshold", p.threshold);
-  check_shading_params(p, r.file, path);
-  return p;
-}
-
 // A technique's value: an object of its parameters (true), or false (off, returns false); anything else fails.
 bool is_technique_object(const Reader& r, const json& v, const std::string& path) {
   if (v.is_boolean()) {
@@ -160,6 +143,16 @@ bool is_technique_object(const Reader& r, const json& v, const std::string& path
   }
   if (!v.is_object()) r.fail(path, std::string("must be an object of parameters or false, found ") + Reader::type_name(v));
   return true;
+}
+
+std::optional<ShadingLabelParams> read_shading_technique(const Reader& r, const json& v,
+                                                         const std::string& path) {
+  if (!is_technique_object(r, v, path)) return std::nullopt;
+  r.only_keys(v, path, {"threshold"});
+  ShadingLabelParams p;
+  r.read_number(v, path, "threshold", p.threshold);
+  check_shading_params(p, r.file, path);
+  return p;
 }
 
 std::optional<HatchingParams> read_hatching_technique(const Reader& r, const json& v, const std::string& path) {

@@ -12,6 +12,11 @@
 
 #include "core/error.h"
 #include "npr/silhouette.h"
+#include "support/test_gbuffers.h"
+
+using siv::test::flat_gbuffers;
+using siv::test::ramp_light;
+using siv::test::constant_light;
 
 namespace {
 
@@ -81,35 +86,7 @@ GBuffers cylinder(int size, double r) {
   return g;
 }
 
-// Every pixel hits label 1, facing the viewer; world = image px.
-GBuffers flat(int w, int h) {
-  GBuffers g = siv::make_empty_gbuffers(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      g.label(x, y) = 1;
-      g.segment(x, y) = 1;
-      g.coverage(x, y) = 1;
-      g.depth_mm(x, y) = 100;
-      g.normal(x, y) = Eigen::Vector3f(0, 0, -1);
-      g.world_mm(x, y) = Eigen::Vector3f(static_cast<float>(x + 0.5), static_cast<float>(y + 0.5), 0);
-    }
-  return g;
-}
-
-// Blurred light rising left to right, I = x / (w - 1) at pixel column x, so I = (p.x - 0.5) / (w - 1) at image
-// point p between the label's pixel centres (masked bilinear). The raw map is a decoy.
-LightMap ramp_light(const GBuffers& g) {
-  LightMap m{Image<float>(g.width(), g.height(), 0.5f), Image<float>(g.width(), g.height(), 0.0f)};
-  for (int y = 0; y < g.height(); ++y)
-    for (int x = 0; x < g.width(); ++x)
-      if (g.is_hit(x, y)) m.blurred(x, y) = static_cast<float>(x) / static_cast<float>(g.width() - 1);
-  return m;
-}
 double ramp_at(const GBuffers& g, const V2& p) { return (p.x() - 0.5) / (g.width() - 1); }
-
-LightMap constant_light(const GBuffers& g, float value) {
-  return {Image<float>(g.width(), g.height(), value), Image<float>(g.width(), g.height(), value)};
-}
 
 // Plain lines: no cutoffs, no densification, polylines, nothing dropped for length.
 CopperplateParams plain(PlaneAxis axis, SpacingMode mode, double spacing) {
@@ -305,7 +282,7 @@ TEST_CASE("copperplate: page spacing stays constant on the page where world spac
 }
 
 TEST_CASE("copperplate: highlight cutoff removes exactly the lines over lit pixels", "[copperplate]") {
-  const GBuffers g = flat(200, 120);
+  const GBuffers g = flat_gbuffers(200, 120);
   const siv::Camera cam = camera_of(200, 120);
   const LightMap light = ramp_light(g);
   CopperplateParams p = plain(PlaneAxis::Z, SpacingMode::World, 5);
@@ -477,7 +454,7 @@ TEST_CASE("copperplate: bad parameters throw InputError naming the field", "[cop
   p = {};
   p.line.width_min_pt = 2;
   CHECK(field_of(p) == "labels.1.copperplate.line.width_min_pt");
-  const GBuffers g = flat(16, 16);
+  const GBuffers g = flat_gbuffers(16, 16);
   p = {};
   p.spacing_mm = 0;
   CHECK_THROWS_AS(siv::copperplate_layer(g, camera_of(16, 16), constant_light(g, 0.5f), 1, p, 0.1, "x"), siv::InputError);

@@ -10,6 +10,11 @@
 
 #include "core/error.h"
 #include "npr/silhouette.h"
+#include "support/test_gbuffers.h"
+
+using siv::test::flat_gbuffers;
+using siv::test::ramp_light;
+using siv::test::constant_light;
 
 namespace {
 
@@ -29,22 +34,6 @@ siv::Camera camera_of(int w, int h) {
   c.width_px = w;
   c.height_px = h;
   return c;
-}
-
-// Every pixel hits label 1, facing the viewer, 1 mm per px in the world.
-GBuffers flat(int w, int h) {
-  GBuffers g = siv::make_empty_gbuffers(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      g.label(x, y) = 1;
-      g.segment(x, y) = 1;
-      g.coverage(x, y) = 1;
-      g.depth_mm(x, y) = 100;
-      g.value(x, y) = 0;
-      g.normal(x, y) = V3f(0, 0, -1);
-      g.world_mm(x, y) = V3f(static_cast<float>(x + 0.5), static_cast<float>(y + 0.5), 0);
-    }
-  return g;
 }
 
 // A smooth disc of `label` (coverage 0.5 on the circle), facing the viewer.
@@ -104,19 +93,6 @@ GBuffers cylinder(int size, double r) {
   return g;
 }
 
-// Blurred light rising left to right: I = x / (w - 1) at pixel column x; the raw map is a decoy.
-LightMap ramp_light(const GBuffers& g) {
-  LightMap m{Image<float>(g.width(), g.height(), 0.5f), Image<float>(g.width(), g.height(), 0.0f)};
-  for (int y = 0; y < g.height(); ++y)
-    for (int x = 0; x < g.width(); ++x)
-      if (g.is_hit(x, y)) m.blurred(x, y) = static_cast<float>(x) / static_cast<float>(g.width() - 1);
-  return m;
-}
-
-LightMap constant_light(const GBuffers& g, float value) {
-  return {Image<float>(g.width(), g.height(), value), Image<float>(g.width(), g.height(), value)};
-}
-
 V2 midpoint(const siv::Stroke& s) { return 0.5 * (s.nodes.front().p + s.nodes.back().p); }
 V2 direction(const siv::Stroke& s) { return (s.nodes.back().p - s.nodes.front().p).normalized(); }
 double cross(const V2& a, const V2& b) { return a.x() * b.y() - a.y() * b.x(); }
@@ -149,7 +125,7 @@ double kept_fraction(const Layer& l, double x0, double x1, double y0, double y1,
 }  // namespace
 
 TEST_CASE("Hatching stroke density follows a linear tone ramp", "[hatching]") {
-  const GBuffers g = flat(400, 200);
+  const GBuffers g = flat_gbuffers(400, 200);
   const LightMap light = ramp_light(g);
   HatchingParams p;
   p.spacing_mm = 0.4;  // 4 px at 0.1 mm per px: 450 grid points per 40 px band
@@ -175,7 +151,7 @@ TEST_CASE("Hatching stroke density follows a linear tone ramp", "[hatching]") {
 }
 
 TEST_CASE("The same seed gives the same hatching layer and another seed another", "[hatching]") {
-  const GBuffers g = flat(200, 150);
+  const GBuffers g = flat_gbuffers(200, 150);
   const LightMap light = ramp_light(g);
   HatchingParams p;
   const siv::Camera cam = camera_of(200, 150);
@@ -223,7 +199,7 @@ TEST_CASE("Hatching density per page area does not depend on the G-buffer resolu
   double per_mm2[2] = {0, 0};
   for (int k = 0; k < 2; ++k) {
     const int scale = k + 1;  // the same 40 x 20 mm page at 0.1 and at 0.05 mm per px
-    const GBuffers g = flat(400 * scale, 200 * scale);
+    const GBuffers g = flat_gbuffers(400 * scale, 200 * scale);
     const double mm_per_px = 0.1 / scale;
     const Layer l = siv::hatching_layer(g, camera_of(g.width(), g.height()), ramp_light(g), 1, p, mm_per_px, "h");
     int n = 0;
@@ -243,7 +219,7 @@ TEST_CASE("Hatching density per page area does not depend on the G-buffer resolu
 }
 
 TEST_CASE("Static hatching alternates its two orientations stroke by stroke", "[hatching]") {
-  const GBuffers g = flat(200, 200);
+  const GBuffers g = flat_gbuffers(200, 200);
   HatchingParams p;
   p.angle_a_deg = 30;
   p.angle_b_deg = 120;
@@ -257,7 +233,7 @@ TEST_CASE("Static hatching alternates its two orientations stroke by stroke", "[
 }
 
 TEST_CASE("With cross_below, only the shadows are cross-hatched", "[hatching]") {
-  const GBuffers g = flat(400, 200);
+  const GBuffers g = flat_gbuffers(400, 200);
   HatchingParams p;
   p.angle_a_deg = 30;
   p.angle_b_deg = 120;
@@ -368,7 +344,7 @@ TEST_CASE("Bad hatching parameters throw InputError naming the field", "[hatchin
   p = {};
   p.width_pt = 0;
   CHECK(field_of(p) == "labels.3.hatching.width_pt");
-  const GBuffers g = flat(20, 20);
+  const GBuffers g = flat_gbuffers(20, 20);
   CHECK_THROWS_AS(siv::hatching_layer(g, camera_of(20, 20), constant_light(g, 0), 1, HatchingParams{}, 0, "h"),
                   siv::InputError);
   CHECK_THROWS_AS(siv::hatching_layer(g, camera_of(20, 20), constant_light(g, 0), 0, HatchingParams{}, 0.1, "h"),

@@ -9,6 +9,11 @@
 
 #include "core/error.h"
 #include "npr/silhouette.h"
+#include "support/test_gbuffers.h"
+
+using siv::test::flat_gbuffers;
+using siv::test::ramp_light;
+using siv::test::constant_light;
 
 namespace {
 
@@ -27,42 +32,13 @@ siv::Camera camera_of(int w, int h) {
   return c;
 }
 
-void set_hit(GBuffers& g, int x, int y, std::uint8_t label, float coverage) {
-  g.label(x, y) = label;
-  g.segment(x, y) = label;
-  g.coverage(x, y) = coverage;
-  g.depth_mm(x, y) = 100;
-  g.value(x, y) = 0;
-  g.normal(x, y) = V3f(0, 0, -1);
-  g.world_mm(x, y) = V3f(static_cast<float>(x + 0.5), static_cast<float>(y + 0.5), 0);
-}
-
-GBuffers flat(int w, int h) {
-  GBuffers g = siv::make_empty_gbuffers(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) set_hit(g, x, y, 1, 1);
-  return g;
-}
-
 void paint_disc(GBuffers& g, V2 c, double r, std::uint8_t label) {
   for (int y = 0; y < g.height(); ++y)
     for (int x = 0; x < g.width(); ++x) {
       const double cov = std::clamp(0.5 + (r - (V2{x + 0.5, y + 0.5} - c).norm()) / 3.0, 0.0, 1.0);
-      if (cov >= 0.5) set_hit(g, x, y, label, static_cast<float>(cov));
+      if (cov >= 0.5) siv::test::set_flat_hit(g, x, y, label, static_cast<float>(cov));
       else g.coverage(x, y) = std::max(g.coverage(x, y), static_cast<float>(cov));
     }
-}
-
-LightMap ramp_light(const GBuffers& g) {
-  LightMap m{Image<float>(g.width(), g.height(), 0.5f), Image<float>(g.width(), g.height(), 0.0f)};
-  for (int y = 0; y < g.height(); ++y)
-    for (int x = 0; x < g.width(); ++x)
-      if (g.is_hit(x, y)) m.blurred(x, y) = static_cast<float>(x) / static_cast<float>(g.width() - 1);
-  return m;
-}
-
-LightMap constant_light(const GBuffers& g, float value) {
-  return {Image<float>(g.width(), g.height(), value), Image<float>(g.width(), g.height(), value)};
 }
 
 int count_in(const Layer& l, double x0, double x1, double y0, double y1) {
@@ -101,7 +77,7 @@ double close_fraction(const Layer& l, double distance, double x0, double x1, dou
 }  // namespace
 
 TEST_CASE("Stipple dot density follows a linear tone ramp", "[stipple]") {
-  const GBuffers g = flat(400, 200);
+  const GBuffers g = flat_gbuffers(400, 200);
   const LightMap light = ramp_light(g);
   StippleParams p;
   p.spacing_mm = 0.4;  // 4 px at 0.1 mm per px: 450 cells per 40 px band
@@ -123,7 +99,7 @@ TEST_CASE("Stipple dot density follows a linear tone ramp", "[stipple]") {
 }
 
 TEST_CASE("Stipple relaxation gives blue noise and keeps the number of dots", "[stipple]") {
-  const GBuffers g = flat(200, 200);
+  const GBuffers g = flat_gbuffers(200, 200);
   const LightMap light = constant_light(g, 0.5f);
   StippleParams p;
   p.spacing_mm = 0.4;
@@ -143,7 +119,7 @@ TEST_CASE("Stipple relaxation gives blue noise and keeps the number of dots", "[
 }
 
 TEST_CASE("The same seed gives the same stipple layer and another seed another", "[stipple]") {
-  const GBuffers g = flat(200, 150);
+  const GBuffers g = flat_gbuffers(200, 150);
   const LightMap light = ramp_light(g);
   StippleParams p;
   const Layer a = siv::stipple_layer(g, camera_of(200, 150), light, 1, p, 0.1, "a");
@@ -176,7 +152,7 @@ TEST_CASE("Stipple density per page area does not depend on the G-buffer resolut
   double per_mm2[2] = {0, 0};
   for (int k = 0; k < 2; ++k) {
     const int scale = k + 1;
-    const GBuffers g = flat(400 * scale, 200 * scale);
+    const GBuffers g = flat_gbuffers(400 * scale, 200 * scale);
     const double mm_per_px = 0.1 / scale;
     const Layer l = siv::stipple_layer(g, camera_of(g.width(), g.height()), ramp_light(g), 1, p, mm_per_px, "s");
     per_mm2[k] = count_in(l, 1 / mm_per_px, 39 / mm_per_px, 1 / mm_per_px, 19 / mm_per_px) / (38.0 * 18.0);
@@ -187,7 +163,7 @@ TEST_CASE("Stipple density per page area does not depend on the G-buffer resolut
 }
 
 TEST_CASE("Stipple radius follows the tone when asked", "[stipple]") {
-  const GBuffers g = flat(300, 100);
+  const GBuffers g = flat_gbuffers(300, 100);
   StippleParams p;
   p.tone_low = 0;
   p.tone_high = 1;
@@ -236,7 +212,7 @@ TEST_CASE("Bad stipple parameters throw InputError naming the field", "[stipple]
   p = {};
   p.shade = 1.5;
   CHECK(field_of(p) == "labels.1.stipple.shade");
-  const GBuffers g = flat(20, 20);
+  const GBuffers g = flat_gbuffers(20, 20);
   CHECK_THROWS_AS(siv::stipple_layer(g, camera_of(20, 20), constant_light(g, 0), 1, StippleParams{},
                                      -std::numeric_limits<double>::infinity(), "s"),
                   siv::InputError);
