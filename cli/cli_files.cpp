@@ -7,6 +7,7 @@
 #include "io/itksnap_labels.h"
 #include "io/seg_nrrd.h"
 #include "io/text_fields.h"
+#include "style/style.h"
 
 namespace siv::cli {
 
@@ -19,14 +20,6 @@ void refuse_overwrite(const std::filesystem::path& p, bool force) {
   if (!force && std::filesystem::exists(p, ec)) throw InputError(p, "", "already exists; pass --force to overwrite it");
 }
 
-std::vector<std::filesystem::path> preset_dirs() {
-  std::vector<std::filesystem::path> dirs;
-  if (const char* env = std::getenv("SIV_PRESETS"); env && *env) dirs.emplace_back(env);
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) dirs.push_back(exe.parent_path().parent_path() / "share" / "siv" / "presets");
-  dirs.emplace_back(SIV_SOURCE_SHARE_DIR "/presets");
-  return dirs;
-}
+std::vector<std::filesystem::path> preset_dirs() { return preset_search_dirs(); }
 
 }  // namespace siv::cli

@@ -48,6 +48,7 @@ add_library(siv_core STATIC
   npr/copperplate.cpp
   style/style.cpp
   illustrate/illustrate.cpp
+  illustrate/illustration_cache.cpp
   illustrate/gallery.cpp
   lines/edge_chain.cpp
   lines/canny.cpp
@@ -56,6 +57,8 @@ add_library(siv_core STATIC
   lines/waviness.cpp
 )
 target_include_directories(siv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Where preset_search_dirs() finds the source tree's presets (style/style.cpp).
+set_source_files_properties(style/style.cpp PROPERTIES COMPILE_DEFINITIONS "SIV_SOURCE_SHARE_DIR=\"${SIV_SHARE_DIR}\"")
 target_link_libraries(siv_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE siv_warnings ZLIB::ZLIB BZip2::BZip2 PNG::PNG TIFF::TIFF)

@@ -33,6 +33,7 @@ add_executable(siv_tests
   npr/copperplate_test.cpp
   style/style_test.cpp
   illustrate/illustrate_test.cpp
+  illustrate/illustration_cache_test.cpp
   illustrate/gallery_test.cpp
   lines/canny_test.cpp
   lines/hausdorff_test.cpp

@@ -16,14 +16,17 @@ add_library(siv_viewer_model STATIC
   picking.cpp
   document.cpp
   script.cpp
+  style_edit.cpp
+  illustration_job.cpp
 )
 target_include_directories(siv_viewer_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(siv_viewer_model PUBLIC siv_core PRIVATE siv_warnings)
+target_link_libraries(siv_viewer_model PUBLIC siv_core siv_render PRIVATE siv_warnings)
 
 add_executable(siv-viewer
   main.cpp
   viewer_app.cpp
   panels.cpp
+  illustration_ui.cpp
   volume_renderer.cpp
   gl_handles.cpp
 )

@@ -55,6 +55,7 @@ void Document::set_volume(Volume volume) {
   volume_path_ = volume_.source_path;
   segmentation_path_.clear();
   session_path_.clear();
+  session_style_ = nullptr;
   base_ops_.clear();
   reset_edits();
   modified_ = false;
@@ -94,6 +95,7 @@ nlohmann::json Document::open_session(const std::filesystem::path& path) {
   base_ops_ = s.operations;
   segmentation_path_ = s.segmentation;
   session_path_ = std::filesystem::absolute(path);
+  session_style_ = s.style;
   return s.camera;
 }
 
@@ -104,7 +106,8 @@ void Document::save_segmentation(const std::filesystem::path& path) {
   modified_ = false;
 }
 
-void Document::save_session(const std::filesystem::path& path, const Camera& camera, const std::filesystem::path& segmentation_path) {
+void Document::save_session(const std::filesystem::path& path, const Camera& camera, const nlohmann::json& style,
+                            const std::filesystem::path& segmentation_path) {
   if (!has_volume_) throw InputError(path, "", "nothing to save: no volume is open");
   check_camera(camera, path);
   std::filesystem::path seg_path = segmentation_path;
@@ -123,7 +126,9 @@ void Document::save_session(const std::filesystem::path& path, const Camera& cam
   s.segmentation = std::filesystem::absolute(seg_path);
   s.operations = operations();
   s.camera = camera_to_json(camera);
+  s.style = style;
   write_session(s, path);
+  session_style_ = style;
   session_path_ = std::filesystem::absolute(path);
 }
 

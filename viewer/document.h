@@ -26,14 +26,15 @@ class Document {
   void set_volume(Volume volume);                        // the same for a volume made in code
   void open_segmentation(const std::filesystem::path& path);  // .seg.nrrd or labelmap on the volume's grid
   // Reads the session: its volume, its segmentation file if it exists (else it replays the operations).
-  // Returns the session's camera (null JSON if none).
+  // Returns the session's camera (null JSON if none); its style is kept in session_style().
   nlohmann::json open_session(const std::filesystem::path& path);
 
   // Saving (atomic; throws as the core writers do).
   void save_segmentation(const std::filesystem::path& path);
-  // The session with `camera`; the segmentation is saved first, beside the session as NAME.seg.nrrd when
-  // it has no file yet (or `segmentation_path` if given).
-  void save_session(const std::filesystem::path& path, const Camera& camera,
+  // The session with `camera` and `style` (null: none, `siv render` then takes its default; else a style
+  // object or a preset name); the segmentation is saved first, beside the session as NAME.seg.nrrd when it
+  // has no file yet (or `segmentation_path` if given).
+  void save_session(const std::filesystem::path& path, const Camera& camera, const nlohmann::json& style = nullptr,
                     const std::filesystem::path& segmentation_path = {});
   // Crash protection: the segmentation and a session naming it, into `folder` (not marking them saved).
   void write_autosave(const std::filesystem::path& folder, const Camera& camera);
@@ -55,6 +56,7 @@ class Document {
   const std::filesystem::path& volume_path() const { return volume_path_; }
   const std::filesystem::path& segmentation_path() const { return segmentation_path_; }
   const std::filesystem::path& session_path() const { return session_path_; }
+  const nlohmann::json& session_style() const { return session_style_; }  // the opened session's (null if none)
   bool is_modified() const { return modified_; }
   // The session's operation list: the loaded session's, then the steps not undone.
   std::vector<Operation> operations() const;
@@ -63,6 +65,7 @@ class Document {
   // Changes since the GL side last looked: a box of voxels whose labels may differ (union; empty = none),
   // and a counter that moves whenever the segment table may have changed.
   Box3 take_changed_labels();
+  // It moves on every edit, undo, redo and load, so it also versions the segmentation (the illustration's cache).
   std::uint64_t table_version() const { return table_version_; }
 
  private:
@@ -84,6 +87,7 @@ class Document {
   std::vector<Operation> base_ops_;  // from the opened session
   std::vector<Step> steps_, redo_steps_;
   std::filesystem::path volume_path_, segmentation_path_, session_path_;
+  nlohmann::json session_style_;
   bool modified_ = false;
   Box3 changed_;
   std::uint64_t table_version_ = 0;

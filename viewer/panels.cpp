@@ -39,7 +39,7 @@ void ViewerApp::interactive_loop() {
   while (true) {
     // Frame pacing: wait for events when the full-quality picture is up to date.
     const bool settled = !scene_dirty_ && !last_frame_moving_;
-    if (settled) glfwWaitEventsTimeout(0.5);
+    if (settled) glfwWaitEventsTimeout(worker_ && worker_->busy() ? 0.05 : 0.5);  // 20 Hz while the worker runs
     else glfwPollEvents();
     if (glfwWindowShouldClose(window_)) {
       if (!doc_.is_modified()) break;
@@ -54,6 +54,15 @@ void ViewerApp::interactive_loop() {
     close_prompt();
     ImGui::Render();
     if (quit_now_) break;
+    poll_illustration();
+    if (illustrate_mode_) {
+      // The illustration view is an ImGui window; the volume is not drawn under it.
+      draw_illustration_frame();
+      glfwSwapBuffers(window_);
+      scene_dirty_ = last_frame_moving_ = false;
+      maybe_autosave();
+      continue;
+    }
     sync_gpu();
     const bool dragging = ImGui::IsMouseDown(0) || ImGui::IsMouseDown(1) || ImGui::IsMouseDown(2);
     const bool moving = force_moving_ || (scene_dirty_ && (dragging || seconds_since(last_change_) < speed_.settle_s));
@@ -77,7 +86,7 @@ void ViewerApp::handle_input() {
     if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Y, false)) guarded(this, &ViewerApp::show_error, [&] { redo(); });
     if (!io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_G, false)) guarded(this, &ViewerApp::show_error, [&] { grow(GrowMode::Add); });
   }
-  if (!doc_.has_volume() || !in_view) return;
+  if (!doc_.has_volume() || !in_view || illustrate_mode_) return;
   const bool moved = delta.x() != 0 || delta.y() != 0;
   // Left drag rotates (Shift: pans), middle drag pans, right drag turns the clipping plane.
   if (ImGui::IsMouseDragging(0, 2) && moved) {
@@ -122,14 +131,25 @@ void ViewerApp::build_ui() {
     if (ImGui::SmallButton("Dismiss")) error_.clear();
     ImGui::Separator();
   }
-  panel_files();
-  panel_view();
-  panel_classification();
-  panel_segmenting();
-  panel_segments();
+  // The two modes (thesis chapters 5 and 6): segmenting the volume, and illustrating the segments.
+  int mode = illustrate_mode_ ? 1 : 0;
+  if (ImGui::RadioButton("Segment", &mode, 0) && illustrate_mode_) guarded_call([&] { set_illustration_mode(false); });
+  ImGui::SameLine();
+  if (ImGui::RadioButton("Illustrate", &mode, 1) && !illustrate_mode_) guarded_call([&] { set_illustration_mode(true); });
+  ImGui::Separator();
+  if (illustrate_mode_) {
+    panel_illustration();
+  } else {
+    panel_files();
+    panel_view();
+    panel_classification();
+    panel_segmenting();
+    panel_segments();
+  }
   ImGui::Separator();
   ImGui::TextWrapped("%s", status_.c_str());
   ImGui::End();
+  if (illustrate_mode_) illustration_view_window();
 }
 
 void ViewerApp::panel_files() {

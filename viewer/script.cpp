@@ -7,6 +7,7 @@
 
 #include "camera/camera.h"
 #include "core/error.h"
+#include "style_edit.h"
 #include "transfer_function.h"
 
 namespace siv::viewer {
@@ -69,6 +70,20 @@ const std::vector<Syntax>& table() {
       {"screenshot-window", {A::Rest}, 0, "screenshot-window PATH   write the whole window, panels included"},
       {"benchmark-rotate", {A::Number}, 0, "benchmark-rotate N       N frames of rotation as while dragging, then one full frame; prints timings"},
       {"echo", {A::Rest}, 0, "echo TEXT                print TEXT"},
+      // Illustration mode (issue 10).
+      {"mode", {A::Word}, 0, "mode segment|illustrate  switch modes; illustrate renders a preview in the background"},
+      {"style", {A::Rest}, 0, "style NAME|PATH          load a style preset or file"},
+      {"technique", {A::Number, A::Word, A::OnOff}, 0, "technique N T on|off     switch technique T (shading outline copperplate hatching stipple) for label N"},
+      {"set", {A::Word, A::Word}, 0, "set KEY VALUE            set a style key (light.theta_deg 40, labels.1.copperplate.spacing_mm 0.6)"},
+      {"light", {A::Number, A::Number}, 0, "light THETA PHI          the light's direction, degrees (style.light)"},
+      {"preview-size", {A::Number}, 0, "preview-size PX          the preview G-buffer's longer side (default 512)"},
+      {"wait", {}, 0, "wait                     until the background work is done (fails if it failed)"},
+      {"panel", {A::Rest}, 0, "panel TITLE              show an intermediate image (Final, Labels, Light, Blurred light, Edges, ...)"},
+      {"export", {A::Rest}, 0, "export PATH [force]      render at the style's size and write PDF/SVG/PS/EPS/PNG (waits)"},
+      {"save-style", {A::Rest}, 0, "save-style PATH [force]  write the style file"},
+      {"gallery", {A::Number}, 1, "gallery [N]              make N (9) most different variations of the style (waits)"},
+      {"adopt", {A::Number}, 0, "adopt K                  take gallery picture K as the style"},
+      {"benchmark-illustration", {}, 0, "benchmark-illustration   time from a parameter change to the new final image, per technique"},
   };
   return t;
 }
@@ -133,6 +148,15 @@ std::vector<ScriptCommand> parse_script(const std::string& text, const std::file
       if (c.name == "connectivity" && c.args[0] != "6" && c.args[0] != "26")
         throw InputError(file, where, "connectivity: expected 6 or 26, found \"" + c.args[0] + "\"");
       if (c.name == "tolerance" && std::stod(c.args[0]) < 0) throw InputError(file, where, "tolerance: must be >= 0");
+      if (c.name == "mode" && c.args[0] != "segment" && c.args[0] != "illustrate")
+        throw InputError(file, where, "mode: expected segment or illustrate, found \"" + c.args[0] + "\"");
+      if (c.name == "technique" && !technique_from_key(c.args[1]))
+        throw InputError(file, where, "technique: expected shading, outline, copperplate, hatching or stipple, found \"" + c.args[1] + "\"");
+      if (c.name == "preview-size" && (std::stod(c.args[0]) < 16 || std::stod(c.args[0]) > 4096))
+        throw InputError(file, where, "preview-size: must lie in 16..4096");
+      if ((c.name == "gallery" && !c.args.empty() && (std::stod(c.args[0]) < 1 || std::stod(c.args[0]) > 64)) ||
+          (c.name == "adopt" && std::stod(c.args[0]) < 1))
+        throw InputError(file, where, c.name + ": out of range");
       if ((c.name == "size") && (std::stod(c.args[0]) < 16 || std::stod(c.args[1]) < 16 || std::stod(c.args[0]) > 8192 || std::stod(c.args[1]) > 8192))
         throw InputError(file, where, "size: W and H must lie in 16..8192");
     }

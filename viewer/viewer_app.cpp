@@ -69,6 +69,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options) : options_(options), show_ui_
 }
 
 ViewerApp::~ViewerApp() {
+  stop_worker();  // joins the worker and frees its textures while the context is current
   renderer_.reset();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
@@ -114,6 +115,7 @@ int ViewerApp::run() {
 // Files and edits
 
 void ViewerApp::open_volume(const std::filesystem::path& path) {
+  stop_worker();  // it reads the volume about to be replaced
   doc_.open_volume(path);
   volume_field_ = path.string();
   remember_recent(path);
@@ -124,7 +126,9 @@ void ViewerApp::open_volume(const std::filesystem::path& path) {
 }
 
 void ViewerApp::open_session(const std::filesystem::path& path) {
+  stop_worker();
   const nlohmann::json cam = doc_.open_session(path);
+  has_style_ = false;  // the session's style (if any) is taken on entering illustration mode
   session_field_ = path.string();
   volume_field_ = doc_.volume_path().string();
   segmentation_field_ = doc_.segmentation_path().string();
@@ -136,6 +140,7 @@ void ViewerApp::open_session(const std::filesystem::path& path) {
     camera_.width_px = w;
     camera_.height_px = h;
   }
+  if (illustrate_mode_) ensure_style();
   report("opened session " + path.string());
 }
 
@@ -157,6 +162,7 @@ void ViewerApp::after_volume_loaded() {
   double top = 1;
   for (auto c : h) top = std::max(top, std::log1p(static_cast<double>(c)));
   for (std::size_t i = 0; i < h.size(); ++i) histogram_[i] = static_cast<float>(std::log1p(static_cast<double>(h[i])) / top);
+  preview_wanted_ = true;
   changed();
 }
 
@@ -213,8 +219,12 @@ void ViewerApp::save_segmentation(const std::filesystem::path& path) {
 }
 
 void ViewerApp::save_session(const std::filesystem::path& path) {
+  if (illustrate_mode_) {
+    save_illustration_session(path);
+    return;
+  }
   update_camera_size();
-  doc_.save_session(path, camera_);
+  doc_.save_session(path, camera_, has_style_ ? style_to_json(style_) : nlohmann::json());
   session_field_ = path.string();
   segmentation_field_ = doc_.segmentation_path().string();
   report("wrote " + path.string() + " and " + doc_.segmentation_path().string());
@@ -419,6 +429,10 @@ void ViewerApp::run_script(const std::vector<ScriptCommand>& commands) {
 }
 
 void ViewerApp::run_command(const ScriptCommand& c) {
+  if (run_illustration_command(c)) {
+    changed();
+    return;
+  }
   const std::string& n = c.name;
   const auto arg = [&](std::size_t i) { return c.args.at(i); };
   const auto num = [&](std::size_t i) { return script_number(c, i); };

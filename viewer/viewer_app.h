@@ -14,8 +14,11 @@
 
 #include "camera/camera.h"
 #include "document.h"
+#include "gl_handles.h"
+#include "illustration_job.h"
 #include "picking.h"
 #include "script.h"
+#include "style_edit.h"
 #include "transfer_function.h"
 
 struct GLFWwindow;
@@ -100,6 +103,44 @@ class ViewerApp {
   void report(const std::string& line);
   void show_error(const std::string& message);
 
+  // Illustration mode (illustration_ui.cpp): the technique x label matrix, the parameters, the intermediate
+  // images, export, style files and the gallery, over the background worker.
+  void set_illustration_mode(bool on);
+  void ensure_style();
+  void set_style(const Style& style, const std::string& source);
+  void style_changed();           // the preview must be made again
+  void request_preview();
+  void poll_illustration();       // takes finished work and uploads its pictures
+  void wait_illustration();       // scripted runs: until the worker is idle, then poll
+  void export_illustration(const std::filesystem::path& path, bool force);
+  void save_style(const std::filesystem::path& path, bool force);
+  void request_gallery(int count);
+  void adopt_gallery(std::size_t index);
+  void save_illustration_session(const std::filesystem::path& path);
+  void stop_worker();             // before the volume changes
+  std::shared_ptr<const Segmentation> segmentation_snapshot();
+  void panel_illustration();
+  void illustration_matrix();
+  void illustration_parameters();
+  void illustration_light();
+  void illustration_output();
+  bool json_editor(const std::string& path, const nlohmann::json& value, int depth);
+  void plane_trackball(const std::string& path, const nlohmann::json& family);
+  void illustration_view_window();
+  void draw_illustration_frame();
+  bool run_illustration_command(const ScriptCommand& c);
+  void benchmark_illustration();
+
+  // Runs a UI action; a failure is shown in the window, never ends the program.
+  template <class F>
+  void guarded_call(F&& f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      show_error(e.what());
+    }
+  }
+
   // Scripted runs.
   void run_script(const std::vector<ScriptCommand>& commands);
   void run_command(const ScriptCommand& c);
@@ -136,6 +177,32 @@ class ViewerApp {
   std::vector<float> histogram_;  // log counts over the value range, 0..1, for the classification graphs
   int drag_channel_ = -1, drag_point_ = -1;
   bool force_moving_ = false;     // script "quality moving"
+
+  // Illustration mode.
+  bool illustrate_mode_ = false;
+  Style style_;
+  bool has_style_ = false;
+  std::string style_source_, style_field_ = "engraving", style_save_field_ = "illustration.style.json";
+  std::string export_field_ = "illustration.pdf", illus_session_field_ = "illustration.session.json";
+  std::unique_ptr<IllustrationWorker> worker_;
+  std::shared_ptr<const Segmentation> snapshot_;
+  std::uint64_t snapshot_version_ = ~std::uint64_t{0};
+  bool preview_wanted_ = false;
+  std::uint64_t preview_id_ = 0;  // the newest preview submitted
+  std::chrono::steady_clock::time_point preview_submitted_;
+  double last_latency_s_ = 0;     // submit to pictures uploaded, of the last preview
+  int preview_px_ = 512;
+  std::optional<LiveResult> shown_;           // the pictures on screen (a preview, or the last export)
+  std::vector<GlTexture> panel_textures_;
+  std::size_t panel_selected_ = 0;
+  int selected_label_ = 1;
+  Technique selected_technique_ = Technique::Copperplate;
+  std::vector<GalleryPick> gallery_;
+  std::vector<GlTexture> gallery_textures_;
+  bool show_gallery_ = false;
+  std::string illus_status_, illus_error_;
+  std::string pending_overwrite_;  // an export path that exists, waiting for the user's yes
+  std::vector<std::filesystem::path> last_written_;
 };
 
 }  // namespace siv::viewer

@@ -29,6 +29,12 @@ class InputError : public Error {
   std::string message_;
 };
 
+// Work stopped because the caller asked it to (a cancel flag it passed was set); not a failure.
+class Cancelled : public Error {
+ public:
+  Cancelled() : Error("cancelled") {}
+};
+
 // The operating system refused: a file that cannot be opened, read, written or renamed.
 class IoError : public Error {
  public:

@@ -530,7 +530,9 @@ GBuffers raycast(const Volume& volume, const Segmentation& segmentation, const C
   // Rows in fixed tiles, taken by every thread from a shared counter; the calling thread reports progress.
   const int tiles = (camera.height_px + kTileRows - 1) / kTileRows;
   std::atomic<int> next{0}, done{0};
+  const auto cancelled = [&] { return params.cancel && params.cancel->load(std::memory_order_relaxed); };
   const auto run_tile = [&](int tile) {
+    if (cancelled()) return;
     const int y_end = std::min(camera.height_px, (tile + 1) * kTileRows);
     for (int y = tile * kTileRows; y < y_end; ++y)
       for (int x = 0; x < camera.width_px; ++x) caster.cast(x, y, out);
@@ -547,6 +549,7 @@ GBuffers raycast(const Volume& volume, const Segmentation& segmentation, const C
     if (params.progress) params.progress(static_cast<double>(done.load()) / tiles);
   }
   for (std::thread& t : pool) t.join();
+  if (cancelled()) throw Cancelled();
   if (params.progress) params.progress(1.0);
   return out;
 }

@@ -6,6 +6,8 @@
 // bricks that hold drawn voxels, so the cost follows the visible surface; rows are cast on every core.
 #pragma once
 
+#include <atomic>
+
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -53,6 +55,7 @@ struct RaycastParams {
   bool skip_empty_space = true;                // false: march every ray through the whole box (the benchmark's baseline)
   int threads = 0;                             // 0 = every core
   ProgressFn progress;                         // optional
+  const std::atomic<bool>* cancel = nullptr;   // optional: once true, the threads stop and raycast throws Cancelled
 };
 
 // Throws InputError naming `file` and the field (where + ".step_voxels") for a value out of range or not finite.

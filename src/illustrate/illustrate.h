@@ -3,6 +3,7 @@
 // and keeps the intermediate images (the thesis's dialogs) for --dump-buffers and the viewer.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -59,8 +60,9 @@ Illustration illustrate(const Volume& volume, const Segmentation& segmentation, 
 // section and which labels are drawn; everything after it can run again on the same buffers when only the
 // techniques' parameters or the light change (galleries, the viewer's live panels). `gbuffers` must be the
 // camera's size (Error otherwise).
+// `cancel` (optional): once it is true the cast stops and throws Cancelled.
 GBuffers cast_gbuffers(const Volume& volume, const Segmentation& segmentation, const Camera& camera, const Style& style,
-                       const StageProgressFn& progress = {});
+                       const StageProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);
 Illustration illustrate(GBuffers gbuffers, const Segmentation& segmentation, const Camera& camera, const Style& style,
                         const StageProgressFn& progress = {});
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <initializer_list>
 #include <limits>
 #include <set>
@@ -642,6 +643,16 @@ std::filesystem::path resolve_style_path(std::string_view name_or_path,
   const std::string what = is_bare ? "no style file or preset named \"" + std::string(name_or_path) + "\""
                                    : "no style file \"" + std::string(name_or_path) + "\"";
   throw InputError("", "style", what + "; " + available);
+}
+
+std::vector<std::filesystem::path> preset_search_dirs() {
+  std::vector<std::filesystem::path> dirs;
+  if (const char* env = std::getenv("SIV_PRESETS"); env && *env) dirs.emplace_back(env);
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back(exe.parent_path().parent_path() / "share" / "siv" / "presets");
+  dirs.emplace_back(SIV_SOURCE_SHARE_DIR "/presets");
+  return dirs;
 }
 
 }  // namespace siv

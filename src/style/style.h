@@ -104,5 +104,8 @@ nlohmann::json style_to_json(const Style& style);    // every key written; parse
 // found when neither exists.
 std::filesystem::path resolve_style_path(std::string_view name_or_path, const std::vector<std::filesystem::path>& preset_dirs);
 std::vector<std::string> preset_names(const std::vector<std::filesystem::path>& preset_dirs);  // sorted
+// Where presets are looked up, in order: $SIV_PRESETS, share/siv/presets beside the installed program
+// (../share/siv/presets from the executable's folder), and the source tree's share/presets.
+std::vector<std::filesystem::path> preset_search_dirs();
 
 }  // namespace siv

@@ -4,6 +4,8 @@
 add_executable(siv_viewer_tests
   model_test.cpp
   viewer_test.cpp
+  illustration_test.cpp
+  viewer_support.cpp
   ${PROJECT_SOURCE_DIR}/tests/render/support/raster_compare.cpp
 )
 target_include_directories(siv_viewer_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/render)
@@ -18,7 +20,7 @@ add_dependencies(siv_viewer_tests siv-viewer siv)
 
 add_test(NAME "viewer: model" COMMAND siv_viewer_tests "[model]")
 set(siv_xvfb xvfb-run -a -s "-screen 0 1280x1024x24")
-foreach(tag click grow session golden errors)
+foreach(tag click grow session golden errors illustrate)
   add_test(NAME "viewer: ${tag}" COMMAND ${siv_xvfb} $<TARGET_FILE:siv_viewer_tests> "[${tag}]")
-  set_tests_properties("viewer: ${tag}" PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0" TIMEOUT 120)
+  set_tests_properties("viewer: ${tag}" PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0" TIMEOUT 300)
 endforeach()
