@@ -121,10 +121,13 @@ std::array<std::uint8_t, 3> label_colour(int label) {
   return palette[static_cast<std::size_t>((std::max(label, 1) - 1) % 8)];
 }
 
-Camera illustration_camera(const Camera& view, const Style& style, int longest_px) {
+Camera illustration_camera(const Camera& view, const Style& style, int longest_px, const Segmentation* frame_on) {
   Style sized = style;
   sized.gbuffer.size_px = longest_px;
   const PixelExtent e = gbuffer_size(sized);
+  if (frame_on)
+    if (const auto box = drawn_world_box(*frame_on, style.drawn_labels(frame_on->label_count)))
+      return frame_box(box->lo_mm, box->hi_mm, view.world_from_camera, view.projection, e.width_px, e.height_px, 0.03, view.fov_deg);
   Camera c = view;
   c.width_px = e.width_px;
   c.height_px = e.height_px;
@@ -285,7 +288,7 @@ LiveResult IllustrationWorker::run(const LiveRequest& q) {
     case LiveRequest::Kind::Preview: {
       r.style = q.style;
       r.style.gbuffer.size_px = q.preview_px;
-      r.camera = illustration_camera(q.view, r.style, q.preview_px);
+      r.camera = illustration_camera(q.view, r.style, q.preview_px, q.frame_segments ? &seg : nullptr);
       const Illustration& ill = preview_cache_.update(volume_, seg, q.segmentation_version, r.camera, r.style, report, &cancel_);
       r.stats = preview_cache_.last_run();
       r.drawing = ill.drawing;
@@ -295,7 +298,7 @@ LiveResult IllustrationWorker::run(const LiveRequest& q) {
     }
     case LiveRequest::Kind::Export: {
       r.style = q.style;
-      r.camera = illustration_camera(q.view, r.style, r.style.gbuffer.size_px);
+      r.camera = illustration_camera(q.view, r.style, r.style.gbuffer.size_px, q.frame_segments ? &seg : nullptr);
       const Illustration& ill = export_cache_.update(volume_, seg, q.segmentation_version, r.camera, r.style, report, &cancel_);
       r.stats = export_cache_.last_run();
       r.drawing = ill.drawing;
@@ -313,7 +316,7 @@ LiveResult IllustrationWorker::run(const LiveRequest& q) {
     case LiveRequest::Kind::Gallery: {
       r.style = q.style;
       r.style.gbuffer.size_px = q.preview_px;
-      r.camera = illustration_camera(q.view, r.style, q.preview_px);
+      r.camera = illustration_camera(q.view, r.style, q.preview_px, q.frame_segments ? &seg : nullptr);
       // One ray cast (the preview's, usually cached already) for every variation.
       const GBuffers gbuffers = preview_cache_.update(volume_, seg, q.segmentation_version, r.camera, r.style, report, &cancel_).gbuffers;
       const std::vector<StyleVariant> variants = style_variants(r.style, seg.label_count);

@@ -49,9 +49,10 @@ struct LegendEntry {
 std::array<std::uint8_t, 3> label_colour(int label);
 
 // The camera of the illustration of a view: the G-buffer follows the page's drawing area with its longer
-// side `longest_px`, and the view's whole visible area fits inside it (orthographic extent or perspective
-// field of view widened as needed), centred where the view is.
-Camera illustration_camera(const Camera& view, const Style& style, int longest_px);
+// side `longest_px`. With `frame_on`, the view's direction and projection frame the segments the style draws
+// (as `siv render --view` does; the view's own zoom and pan are left out), else the view's whole visible
+// area fits inside the page (orthographic extent or perspective field of view widened as needed).
+Camera illustration_camera(const Camera& view, const Style& style, int longest_px, const Segmentation* frame_on = nullptr);
 
 // The panels of an illustration, the final one rendered from `drawing` with its longer side `final_px`.
 std::vector<PanelImage> panel_images(const Illustration& illustration, int final_px, const Segmentation& segmentation,
@@ -67,6 +68,7 @@ struct LiveRequest {
   std::shared_ptr<const Segmentation> segmentation;
   std::uint64_t segmentation_version = 0;
   int preview_px = 512;  // Preview and Gallery: the G-buffer's longer side
+  bool frame_segments = true;  // illustration_camera's frame_on
   std::vector<std::filesystem::path> outputs;  // Export: each in its format (by extension), written atomically
   int gallery_count = 9;
 };

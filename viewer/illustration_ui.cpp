@@ -143,6 +143,7 @@ void ViewerApp::request_preview() {
   r.segmentation = segmentation_snapshot();
   r.segmentation_version = doc_.table_version();
   r.preview_px = preview_px_;
+  r.frame_segments = frame_segments_;
   preview_id_ = worker_->submit(std::move(r));
   preview_submitted_ = std::chrono::steady_clock::now();
   preview_wanted_ = false;
@@ -167,6 +168,7 @@ void ViewerApp::poll_illustration() {
       gallery_textures_.clear();
       for (const GalleryPick& g : gallery_) gallery_textures_.push_back(upload(g.image));
       show_gallery_ = true;
+      illus_status_ = "gallery ready: click a picture to adopt it";
       report("gallery: " + std::to_string(gallery_.size()) + " variations in " + std::to_string(static_cast<int>(r.seconds * 1000)) + " ms; click one to adopt it");
       continue;
     }
@@ -218,7 +220,9 @@ void ViewerApp::export_illustration(const std::filesystem::path& path, bool forc
   r.segmentation_version = doc_.table_version();
   r.outputs = {path};
   r.preview_px = preview_px_;
+  r.frame_segments = frame_segments_;
   worker_->submit(std::move(r));
+  preview_wanted_ = false;  // the view shows the exported drawing until the next change
   illus_status_ = "exporting " + path.string() + " at " + std::to_string(style_.gbuffer.size_px) + " px ...";
 }
 
@@ -234,7 +238,8 @@ void ViewerApp::save_style(const std::filesystem::path& path, bool force) {
 void ViewerApp::save_illustration_session(const std::filesystem::path& path) {
   ensure_style();
   // The camera the export uses, so `siv render --session` draws exactly the exported picture.
-  doc_.save_session(path, illustration_camera(camera_, style_, style_.gbuffer.size_px), style_to_json(style_));
+  const Camera camera = illustration_camera(camera_, style_, style_.gbuffer.size_px, frame_segments_ ? &doc_.segmentation() : nullptr);
+  doc_.save_session(path, camera, style_to_json(style_));
   session_field_ = path.string();
   segmentation_field_ = doc_.segmentation_path().string();
   report("wrote " + path.string() + " (camera and style of the illustration) and " + doc_.segmentation_path().string());
@@ -251,6 +256,7 @@ void ViewerApp::request_gallery(int count) {
   r.segmentation = segmentation_snapshot();
   r.segmentation_version = doc_.table_version();
   r.preview_px = preview_px_;
+  r.frame_segments = frame_segments_;
   r.gallery_count = count;
   worker_->submit(std::move(r));
   illus_status_ = "making a gallery ...";
@@ -304,6 +310,8 @@ void ViewerApp::panel_illustration() {
     if (ImGui::Button("Save##style")) guarded_call([&] { save_style(style_save_field_, false); });
     ImGui::PopItemWidth();
     if (ImGui::SliderInt("preview px", &preview_px_, 128, 1024)) style_changed();
+    if (ImGui::Checkbox("frame the segments", &frame_segments_)) style_changed();
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("on: the view's direction, framed on what is drawn; off: the view's zoom and pan as they are");
   }
   illustration_matrix();
   illustration_parameters();
@@ -321,7 +329,7 @@ void ViewerApp::illustration_matrix() {
   ImGui::TextDisabled("tick a technique for a label; click a name to edit it");
   if (ImGui::BeginTable("matrix", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingFixedFit)) {
     ImGui::TableSetupColumn("label", ImGuiTableColumnFlags_WidthStretch);
-    for (Technique t : kTechniques) ImGui::TableSetupColumn(std::string(technique_title(t)).substr(0, 5).c_str());
+    for (const char* head : {"Shade", "Line", "Copper", "Hatch", "Stipple"}) ImGui::TableSetupColumn(head);
     ImGui::TableHeadersRow();
     for (const LabelRow& row : rows) {
       ImGui::PushID(row.label);
@@ -681,6 +689,9 @@ bool ViewerApp::run_illustration_command(const ScriptCommand& c) {
     ensure_style();
     Style s = set_style_value(style_, "light.theta_deg", script_number(c, 0));
     set_style(set_style_value(s, "light.phi_deg", script_number(c, 1)), style_source_);
+  } else if (n == "frame") {
+    frame_segments_ = script_on(c, 0);
+    style_changed();
   } else if (n == "preview-size") {
     preview_px_ = static_cast<int>(script_number(c, 0));
     style_changed();

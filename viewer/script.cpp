@@ -76,6 +76,7 @@ const std::vector<Syntax>& table() {
       {"technique", {A::Number, A::Word, A::OnOff}, 0, "technique N T on|off     switch technique T (shading outline copperplate hatching stipple) for label N"},
       {"set", {A::Word, A::Word}, 0, "set KEY VALUE            set a style key (light.theta_deg 40, labels.1.copperplate.spacing_mm 0.6)"},
       {"light", {A::Number, A::Number}, 0, "light THETA PHI          the light's direction, degrees (style.light)"},
+      {"frame", {A::OnOff}, 0, "frame on|off             the illustration frames the drawn segments (on) or keeps the view's zoom"},
       {"preview-size", {A::Number}, 0, "preview-size PX          the preview G-buffer's longer side (default 512)"},
       {"wait", {}, 0, "wait                     until the background work is done (fails if it failed)"},
       {"panel", {A::Rest}, 0, "panel TITLE              show an intermediate image (Final, Labels, Light, Blurred light, Edges, ...)"},

@@ -343,7 +343,9 @@ void ViewerApp::draw_frame(bool moving, bool with_ui, bool reuse_slices) {
 }
 
 void ViewerApp::write_screenshot(const std::filesystem::path& path, bool with_ui) {
-  if (with_ui) {
+  // ImGui sizes a window that is new (or whose contents changed) on one frame and shows it on the next, so
+  // a screenshot with panels lays them out once before the frame it keeps.
+  for (int pass = 0; with_ui && pass < 2; ++pass) {
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();

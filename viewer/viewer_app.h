@@ -192,6 +192,7 @@ class ViewerApp {
   std::chrono::steady_clock::time_point preview_submitted_;
   double last_latency_s_ = 0;     // submit to pictures uploaded, of the last preview
   int preview_px_ = 512;
+  bool frame_segments_ = true;  // the illustration frames the drawn segments (else it keeps the view's zoom)
   std::optional<LiveResult> shown_;           // the pictures on screen (a preview, or the last export)
   std::vector<GlTexture> panel_textures_;
   std::size_t panel_selected_ = 0;
