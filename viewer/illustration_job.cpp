@@ -147,6 +147,7 @@ Camera illustration_camera(const Camera& view, const Style& style, int longest_p
 RgbaImage drawing_image(const Drawing& drawing, int longest_px) {
   render::RenderOptions o;
   o.png_dpi = std::max(1.0, longest_px / (std::max(drawing.width_mm, drawing.height_mm) / 25.4));
+  o.max_print_dpi = o.png_dpi;  // varying-width strokes flattened for this raster, not for print
   const render::GreyImage g = render::render_grey(drawing, o);
   RgbaImage img = blank(g.width, g.height);
   for (std::size_t i = 0; i < g.grey.size(); ++i) {
@@ -156,16 +157,26 @@ RgbaImage drawing_image(const Drawing& drawing, int longest_px) {
 }
 
 std::vector<PanelImage> panel_images(const Illustration& ill, int final_px, const Segmentation& segmentation,
-                                     const Style& style, std::vector<LegendEntry>* legend) {
+                                     const Style& style, std::vector<LegendEntry>* legend,
+                                     const std::vector<PanelImage>* previous, const CacheRunStats* run) {
   std::vector<PanelImage> out;
   const GBuffers& g = ill.gbuffers;
+  // A picture of the run before, when its stage was not remade (and it has this run's size).
+  const auto reuse = [&](const std::string& title, bool remade) -> const PanelImage* {
+    if (!previous || !run || remade || run->cast) return nullptr;
+    for (const PanelImage& p : *previous)
+      if (p.title == title && p.image.width == g.width() && p.image.height == g.height()) return &p;
+    return nullptr;
+  };
+  const auto add = [&](const std::string& title, bool remade, const auto& make) {
+    if (const PanelImage* p = reuse(title, remade)) out.push_back(*p);
+    else out.push_back({title, make()});
+  };
   out.push_back({"Final", drawing_image(ill.drawing, final_px)});
-  RgbaImage labels = blank(g.width(), g.height());
   std::vector<int> seen;
   for (int y = 0; y < g.height(); ++y)
     for (int x = 0; x < g.width(); ++x) {
       const int l = g.label(x, y);
-      put(labels, x, y, l ? label_colour(l) : kNoHit);
       if (l && std::find(seen.begin(), seen.end(), l) == seen.end()) seen.push_back(l);
     }
   std::sort(seen.begin(), seen.end());
@@ -177,15 +188,25 @@ std::vector<PanelImage> panel_images(const Illustration& ill, int final_px, cons
       legend->push_back({l, name, label_colour(l)});
     }
   }
-  out.push_back({"Labels", std::move(labels)});
-  out.push_back({"Light", field_image(ill.light.raw, g)});
-  out.push_back({"Blurred light", field_image(ill.light.blurred, g)});
+  add("Labels", false, [&] {
+    RgbaImage labels = blank(g.width(), g.height());
+    for (int y = 0; y < g.height(); ++y)
+      for (int x = 0; x < g.width(); ++x) put(labels, x, y, g.label(x, y) ? label_colour(g.label(x, y)) : kNoHit);
+    return labels;
+  });
+  const bool lit = run && run->lit;
+  add("Light", lit, [&] { return field_image(ill.light.raw, g); });
+  add("Blurred light", lit, [&] { return field_image(ill.light.blurred, g); });
   if (ill.edges.depth_gradient.width() == g.width()) {
-    out.push_back({"Edges", edges_image(ill.edges, g, true, true)});
-    out.push_back({"Depth edges", edges_image(ill.edges, g, true, false)});
-    out.push_back({"Normal edges", edges_image(ill.edges, g, false, true)});
+    const bool edged = run && run->edges;
+    add("Edges", edged, [&] { return edges_image(ill.edges, g, true, true); });
+    add("Depth edges", edged, [&] { return edges_image(ill.edges, g, true, false); });
+    add("Normal edges", edged, [&] { return edges_image(ill.edges, g, false, true); });
   }
-  for (const TechniqueImage& t : ill.techniques) out.push_back({t.name, ink_image(t.ink, ill.drawing.polarity)});
+  for (const TechniqueImage& t : ill.techniques) {
+    const bool made = run && std::find(run->made.begin(), run->made.end(), t.name) != run->made.end();
+    add(t.name, made, [&] { return ink_image(t.ink, ill.drawing.polarity); });
+  }
   return out;
 }
 
@@ -291,9 +312,13 @@ LiveResult IllustrationWorker::run(const LiveRequest& q) {
       r.camera = illustration_camera(q.view, r.style, q.preview_px, q.frame_segments ? &seg : nullptr);
       const Illustration& ill = preview_cache_.update(volume_, seg, q.segmentation_version, r.camera, r.style, report, &cancel_);
       r.stats = preview_cache_.last_run();
+      r.pipeline_seconds = seconds_since(t0);
       r.drawing = ill.drawing;
       report("pictures", 0);
-      r.panels = panel_images(ill, q.preview_px, seg, r.style, &r.legend);
+      if (ill.drawing.polarity != last_polarity_) last_panels_.clear();
+      r.panels = panel_images(ill, q.preview_px, seg, r.style, &r.legend, &last_panels_, &r.stats);
+      last_panels_ = r.panels;
+      last_polarity_ = ill.drawing.polarity;
       break;
     }
     case LiveRequest::Kind::Export: {

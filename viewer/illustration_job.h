@@ -55,8 +55,11 @@ std::array<std::uint8_t, 3> label_colour(int label);
 Camera illustration_camera(const Camera& view, const Style& style, int longest_px, const Segmentation* frame_on = nullptr);
 
 // The panels of an illustration, the final one rendered from `drawing` with its longer side `final_px`.
+// With `previous` (the panels of the run before, same size) and `run` (what that cache run remade), the
+// pictures of stages that were not remade are taken from `previous` instead of being converted again.
 std::vector<PanelImage> panel_images(const Illustration& illustration, int final_px, const Segmentation& segmentation,
-                                     const Style& style, std::vector<LegendEntry>* legend = nullptr);
+                                     const Style& style, std::vector<LegendEntry>* legend = nullptr,
+                                     const std::vector<PanelImage>* previous = nullptr, const CacheRunStats* run = nullptr);
 // The drawing rendered as it prints (paper and ink), its longer side `longest_px`.
 RgbaImage drawing_image(const Drawing& drawing, int longest_px);
 
@@ -91,6 +94,7 @@ struct LiveResult {
   std::vector<LegendEntry> legend;
   CacheRunStats stats;
   double seconds = 0;              // from the job's start to the panels being ready
+  double pipeline_seconds = 0;     // of which the pipeline (the cache's update)
   std::vector<GalleryPick> gallery;
   std::vector<std::filesystem::path> written;
 };
@@ -128,6 +132,8 @@ class IllustrationWorker {
 
   const Volume& volume_;
   IllustrationCache preview_cache_, export_cache_;
+  std::vector<PanelImage> last_panels_;  // the last preview's, for panel_images' reuse
+  Polarity last_polarity_ = Polarity::BlackOnWhite;  // ... and its paper (the ink pictures follow it)
   mutable std::mutex mutex_;
   std::condition_variable wake_, idle_;
   std::deque<std::pair<std::uint64_t, LiveRequest>> queue_;

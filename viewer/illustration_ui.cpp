@@ -179,9 +179,10 @@ void ViewerApp::poll_illustration() {
     char line[300];
     if (r.kind == LiveRequest::Kind::Preview) {
       last_latency_s_ = seconds_since(preview_submitted_);
-      std::snprintf(line, sizeof line, "preview %d x %d: %.0f ms (%s%s%s%d layers made, %d reused)", r.camera.width_px,
-                    r.camera.height_px, 1000 * last_latency_s_, r.stats.cast ? "ray cast, " : "", r.stats.lit ? "light, " : "",
-                    r.stats.edges ? "edges, " : "", r.stats.layers_made, r.stats.layers_reused);
+      std::snprintf(line, sizeof line, "preview %d x %d: %.0f ms (%s%s%s%d layers made, %d reused; pipeline %.0f ms, pictures %.0f ms)",
+                    r.camera.width_px, r.camera.height_px, 1000 * last_latency_s_, r.stats.cast ? "ray cast, " : "",
+                    r.stats.lit ? "light, " : "", r.stats.edges ? "edges, " : "", r.stats.layers_made, r.stats.layers_reused,
+                    1000 * r.pipeline_seconds, 1000 * (r.seconds - r.pipeline_seconds));
     } else {
       last_written_ = r.written;
       std::string files;
@@ -765,7 +766,7 @@ void ViewerApp::benchmark_illustration() {
     const double base = technique_json(style_, label, t)[key].get<double>();
     double best = 1e30;
     for (int k = 0; k < 6; ++k) {
-      set_style(set_style_value(style_, path, k % 2 ? base : base * 1.1), style_source_);
+      set_style(set_style_value(style_, path, k % 2 ? base : base != 0 ? base * 1.1 : 0.1), style_source_);
       wait_illustration();
       best = std::min(best, last_latency_s_);
     }

@@ -127,7 +127,10 @@ const Illustration& IllustrationCache::run(const Segmentation& segmentation, con
     b.name = layer_name(style, segmentation, label, technique);
     return b;
   };
-  const auto count = [&](bool made) { ++(made ? stats_.layers_made : stats_.layers_reused); };
+  const auto count = [&](bool made, const std::string& name) {
+    ++(made ? stats_.layers_made : stats_.layers_reused);
+    if (made) stats_.made.push_back(name);
+  };
   // Puts a memo's layer into the drawing (labels with no pixel in view have none).
   const auto add = [&](const auto& memo) {
     if (!memo.layer) return;
@@ -151,7 +154,7 @@ const Illustration& IllustrationCache::run(const Segmentation& segmentation, con
     auto& memo = shading_[label];
     count(refresh(memo, key, [&] {
       return shading_layer(g, out.light, static_cast<std::uint8_t>(label), *ls.shading, style.shading, key.base.name);
-    }, raster_image));
+    }, raster_image), key.base.name);
     add(memo);
     report("techniques", static_cast<double>(i + 1) / static_cast<double>(drawn.size()));
   }
@@ -175,7 +178,7 @@ const Illustration& IllustrationCache::run(const Segmentation& segmentation, con
         return for_label(label, [&] {
           return make_layer(g, camera, out.light, static_cast<std::uint8_t>(label), p, page_mm_per_px, key.base.name);
         });
-      }, stamp));
+      }, stamp), key.base.name);
       add(memo);
     }
     report(stage, 1);
@@ -210,7 +213,7 @@ const Illustration& IllustrationCache::run(const Segmentation& segmentation, con
       count(refresh(memo, key, [&] {
         return outline_layer(out.edges, g, out.light, static_cast<std::uint8_t>(label), *ls.outline, style.outline,
                              page_mm_per_px, style.seed, key.base.name);
-      }, stamp));
+      }, stamp), key.base.name);
       add(memo);
     }
     report("outlines", 1);

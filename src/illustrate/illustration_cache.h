@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "illustrate/illustrate.h"
 
@@ -24,6 +26,7 @@ struct CacheRunStats {
   bool edges = false;    // outline edges detected again
   int layers_made = 0;   // technique layers computed
   int layers_reused = 0; // technique layers taken from the cache
+  std::vector<std::string> made;  // the names of the layers computed ("skull/copperplate"), drawn or empty
 };
 
 class IllustrationCache {
