@@ -2,7 +2,8 @@
 # The README's pictures (share/doc/*.png), remade from the sample CT with the commands a user would type:
 # the demo's anterior view in each preset, and a cut-away head (the skull and the soft tissue inside it, both
 # grown with a clipping plane through the midline) seen from the right in the two example styles.
-# Usage: tools/make_figures.sh [DPI]   (default 140; needs build/ and share/sample/cranium.nrrd, see setup.sh)
+# Usage: tools/make_figures.sh [DPI]   (default 140; needs build/ and share/sample/cranium.nrrd, see setup.sh;
+# the viewer's screenshots also xvfb-run and imagemagick's convert)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dpi=${1:-140}
@@ -33,3 +34,33 @@ for example in cutaway-engraving cutaway-stipple-hatching; do
     -o "share/doc/$example.png" -f -q
   echo "wrote share/doc/$example.png"
 done
+
+# The viewer's illustration mode (under Xvfb): the matrix and parameters beside the preview, and the gallery.
+if [ -x build/viewer/siv-viewer ]; then
+  cat >"$work/viewer.txt" <<SCRIPT
+load share/sample/cranium.nrrd
+size 1400 900
+view anterior
+seed 64 128 54
+range 300 3100
+grow-new skull
+label 1
+seed 150 100 54
+tolerance 8
+grow-new brain
+label 2
+mode illustrate
+style engraving
+technique 2 copperplate off
+ui on
+wait
+screenshot-window $work/viewer-illustrate.png
+gallery 9
+screenshot-window $work/viewer-gallery.png
+SCRIPT
+  xvfb-run -a -s "-screen 0 1600x1200x24" build/viewer/siv-viewer --script "$work/viewer.txt" >/dev/null
+  for shot in viewer-illustrate viewer-gallery; do
+    convert "$work/$shot.png" -resize 70% -strip "share/doc/$shot.png"  # imagemagick; the panels stay readable
+    echo "wrote share/doc/$shot.png"
+  done
+fi

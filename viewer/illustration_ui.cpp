@@ -376,6 +376,7 @@ bool ViewerApp::json_editor(const std::string& path, const json& value, int dept
   };
   const std::string key = path.substr(path.rfind('.') + 1);
   if (value.is_object()) {
+    if (key == "family") ImGui::SetNextItemOpen(true, ImGuiCond_FirstUseEver);  // shows the planes' trackball
     if (depth > 0 && !ImGui::TreeNode(key.c_str())) return false;
     if (key == "family" || key == "cross_family") plane_trackball(path, value);
     for (const auto& [k, v] : value.items()) edited |= json_editor(path + "." + k, v, depth + 1);

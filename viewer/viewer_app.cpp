@@ -343,8 +343,8 @@ void ViewerApp::draw_frame(bool moving, bool with_ui, bool reuse_slices) {
 }
 
 void ViewerApp::write_screenshot(const std::filesystem::path& path, bool with_ui) {
-  // ImGui sizes a window that is new (or whose contents changed) on one frame and shows it on the next, so
-  // a screenshot with panels lays them out once before the frame it keeps.
+  // ImGui fits tables and new windows to their contents over a frame, so a screenshot with panels lays them
+  // out once before the frame it keeps.
   for (int pass = 0; with_ui && pass < 2; ++pass) {
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
@@ -459,6 +459,8 @@ void ViewerApp::run_command(const ScriptCommand& c) {
       if (w == static_cast<int>(num(0)) && h == static_cast<int>(num(1))) break;
       glfwWaitEventsTimeout(0.05);
     }
+    // Mesa resizes the drawable's buffers at a swap: without one the next frame still draws into the old size.
+    glfwSwapBuffers(window_);
     update_camera_size();
   } else if (n == "view") {
     need_volume();
