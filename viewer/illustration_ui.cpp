@@ -133,17 +133,22 @@ void ViewerApp::set_illustration_mode(bool on) {
   changed();
 }
 
-void ViewerApp::request_preview() {
-  if (!doc_.has_volume()) return;
+LiveRequest ViewerApp::live_request(LiveRequest::Kind kind) {
   if (!worker_) worker_ = std::make_unique<IllustrationWorker>(doc_.volume());
   LiveRequest r;
-  r.kind = LiveRequest::Kind::Preview;
+  r.kind = kind;
   r.style = style_;
   r.view = camera_;
   r.segmentation = segmentation_snapshot();
   r.segmentation_version = doc_.table_version();
   r.preview_px = preview_px_;
   r.frame_segments = frame_segments_;
+  return r;
+}
+
+void ViewerApp::request_preview() {
+  if (!doc_.has_volume()) return;
+  LiveRequest r = live_request(LiveRequest::Kind::Preview);  // first: it starts the worker
   preview_id_ = worker_->submit(std::move(r));
   preview_submitted_ = std::chrono::steady_clock::now();
   preview_wanted_ = false;
@@ -212,16 +217,8 @@ void ViewerApp::export_illustration(const std::filesystem::path& path, bool forc
   if (!render::format_from_path(path)) throw InputError(path, "", "unknown output format (use .png, .pdf, .svg, .ps or .eps)");
   std::error_code ec;
   if (!force && std::filesystem::exists(path, ec)) throw InputError(path, "", "already exists (the viewer asks before overwriting; scripts say \"export PATH force\")");
-  if (!worker_) worker_ = std::make_unique<IllustrationWorker>(doc_.volume());
-  LiveRequest r;
-  r.kind = LiveRequest::Kind::Export;
-  r.style = style_;
-  r.view = camera_;
-  r.segmentation = segmentation_snapshot();
-  r.segmentation_version = doc_.table_version();
+  LiveRequest r = live_request(LiveRequest::Kind::Export);
   r.outputs = {path};
-  r.preview_px = preview_px_;
-  r.frame_segments = frame_segments_;
   worker_->submit(std::move(r));
   preview_wanted_ = false;  // the view shows the exported drawing until the next change
   illus_status_ = "exporting " + path.string() + " at " + std::to_string(style_.gbuffer.size_px) + " px ...";
@@ -249,15 +246,7 @@ void ViewerApp::save_illustration_session(const std::filesystem::path& path) {
 void ViewerApp::request_gallery(int count) {
   if (!doc_.has_volume()) throw InputError("", "", "no volume is open");
   ensure_style();
-  if (!worker_) worker_ = std::make_unique<IllustrationWorker>(doc_.volume());
-  LiveRequest r;
-  r.kind = LiveRequest::Kind::Gallery;
-  r.style = style_;
-  r.view = camera_;
-  r.segmentation = segmentation_snapshot();
-  r.segmentation_version = doc_.table_version();
-  r.preview_px = preview_px_;
-  r.frame_segments = frame_segments_;
+  LiveRequest r = live_request(LiveRequest::Kind::Gallery);
   r.gallery_count = count;
   worker_->submit(std::move(r));
   illus_status_ = "making a gallery ...";

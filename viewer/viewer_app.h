@@ -109,6 +109,7 @@ class ViewerApp {
   void ensure_style();
   void set_style(const Style& style, const std::string& source);
   void style_changed();           // the preview must be made again
+  LiveRequest live_request(LiveRequest::Kind kind);  // of the current style, view and segmentation (starts the worker)
   void request_preview();
   void poll_illustration();       // takes finished work and uploads its pictures
   void wait_illustration();       // scripted runs: until the worker is idle, then poll

@@ -13,15 +13,7 @@ using namespace siv;
 namespace {
 
 // Two touching balls: ball a (segment "left ball", label 1) and ball b ("right ball", label 2).
-std::pair<Volume, Segmentation> two_balls() {
-  const TouchingSpheres shape;
-  PhantomParams params;
-  params.size = {64, 40, 40};
-  params.edge_width_voxels = 1;
-  Volume volume = make_phantom(shape, params);
-  Segmentation seg = test::segment_touching_spheres(volume, shape, "left ball", 1, "right ball", 2);
-  return {std::move(volume), std::move(seg)};
-}
+std::pair<Volume, Segmentation> two_balls() { return test::two_touching_balls(); }
 
 Style shaded_style(int size_px) {
   Style s;

@@ -13,15 +13,7 @@ using namespace siv;
 
 namespace {
 
-std::pair<Volume, Segmentation> two_balls() {
-  const TouchingSpheres shape;
-  PhantomParams params;
-  params.size = {48, 32, 32};
-  params.edge_width_voxels = 1;
-  Volume volume = make_phantom(shape, params);
-  Segmentation seg = test::segment_touching_spheres(volume, shape, "left ball", 1, "right ball", 2);
-  return {std::move(volume), std::move(seg)};
-}
+std::pair<Volume, Segmentation> two_balls() { return test::two_touching_balls({48, 32, 32}); }
 
 // Shading and outlines on both labels, copper plate on label 1, stippling on label 2 (and nothing on the
 // labels the segmentation has room for but does not use, so every layer counted is one drawn).

@@ -52,4 +52,14 @@ Segmentation segment_touching_spheres(const Volume& volume, const TouchingSphere
   return seg;
 }
 
+std::pair<Volume, Segmentation> two_touching_balls(Size3 size) {
+  const TouchingSpheres shape;
+  PhantomParams params;
+  params.size = size;
+  params.edge_width_voxels = 1;
+  Volume volume = make_phantom(shape, params);
+  Segmentation seg = segment_touching_spheres(volume, shape, "left ball", 1, "right ball", 2);
+  return {std::move(volume), std::move(seg)};
+}
+
 }  // namespace siv::test

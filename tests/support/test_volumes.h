@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 
 #include "phantom/phantoms.h"
 #include "segment/segmentation.h"
@@ -18,5 +19,9 @@ Volume make_test_volume(ScalarType type, Size3 size = {5, 4, 3});
 // centres lie inside ball a of `shape`, `name_b` (`label_b`) those inside ball b.
 Segmentation segment_touching_spheres(const Volume& volume, const TouchingSpheres& shape, const std::string& name_a,
                                       int label_a, const std::string& name_b, int label_b);
+
+// Two touching balls on a 64 x 40 x 40 (or `size`) grid with a one-voxel edge: ball a is segment "left ball"
+// (label 1), ball b "right ball" (label 2).
+std::pair<Volume, Segmentation> two_touching_balls(Size3 size = {64, 40, 40});
 
 }  // namespace siv::test

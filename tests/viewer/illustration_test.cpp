@@ -40,6 +40,16 @@ Style read_saved_style(const std::filesystem::path& session) {
   return parse_style(j["style"], session);
 }
 
+// `siv render --session` of the session the viewer saved gives the viewer's exported PNG, pixel for pixel.
+void check_same_as_siv_render(const std::filesystem::path& dir, const std::string& session, const GreyImage& exported) {
+  const Run render = run(std::string(SIV_BINARY) + " render --session " + quoted(dir / session) + " -q -o " + quoted(dir / "cli.png"), dir);
+  INFO(render.out << render.err);
+  REQUIRE(render.status == 0);
+  const GreyImage cli = read_png(dir / "cli.png");
+  CHECK(cli.width == exported.width);
+  CHECK(exported.v == cli.v);
+}
+
 }  // namespace
 
 TEST_CASE("Style edits go through the strict reader and keep other labels as they were", "[model]") {
@@ -123,13 +133,8 @@ TEST_CASE("Switching techniques and moving a parameter change the preview; the e
   REQUIRE(saved.label_style(1).copperplate.has_value());
   CHECK(saved.label_style(1).copperplate->spacing_mm == 2.5);
   CHECK(saved.light.theta_deg == 50);
-  const Run render = run(std::string(SIV_BINARY) + " render --session " + quoted(dir / "ball.session.json") + " -q -o " +
-                             quoted(dir / "cli.png") + " -o " + quoted(dir / "cli.pdf"),
-                         dir);
-  INFO(render.out << render.err);
-  REQUIRE(render.status == 0);
-  const GreyImage exported = read_png(dir / "viewer.png"), cli = read_png(dir / "cli.png");
-  CHECK(exported.v == cli.v);
+  const GreyImage exported = read_png(dir / "viewer.png");
+  check_same_as_siv_render(dir, "ball.session.json", exported);
   CHECK(dark(exported) > 200);
   CHECK(read_text_file(dir / "viewer.pdf").rfind("%PDF", 0) == 0);
 }
@@ -156,13 +161,8 @@ TEST_CASE("On the sample CT: skull in copper plate and outline, soft tissue as o
   CHECK(saved.label_style(1).outline.has_value());
   CHECK_FALSE(saved.label_style(2).copperplate.has_value());
   CHECK(saved.label_style(2).outline.has_value());
-  const Run render = run(std::string(SIV_BINARY) + " render --session " + quoted(dir / "fig72.session.json") + " -q -o " +
-                             quoted(dir / "cli.png"),
-                         dir);
-  INFO(render.out << render.err);
-  REQUIRE(render.status == 0);
-  const GreyImage exported = read_png(dir / "fig72.png"), cli = read_png(dir / "cli.png");
-  CHECK(exported.v == cli.v);
+  const GreyImage exported = read_png(dir / "fig72.png");
+  check_same_as_siv_render(dir, "fig72.session.json", exported);
   CHECK(dark(exported) > 2000);
 }
 
