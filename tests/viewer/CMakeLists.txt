@@ -7,8 +7,9 @@ add_executable(siv_viewer_tests
   illustration_test.cpp
   viewer_support.cpp
   ${PROJECT_SOURCE_DIR}/tests/render/support/raster_compare.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/test_volumes.cpp
 )
-target_include_directories(siv_viewer_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/render)
+target_include_directories(siv_viewer_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/render ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(siv_viewer_tests PRIVATE siv_viewer_model siv_core siv_warnings Catch2::Catch2WithMain PNG::PNG)
 target_compile_definitions(siv_viewer_tests PRIVATE
   SIV_VIEWER_BINARY="$<TARGET_FILE:siv-viewer>"

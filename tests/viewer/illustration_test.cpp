@@ -8,7 +8,9 @@
 #include <fstream>
 #include <regex>
 
+#include "illustration_job.h"
 #include "io/file_io.h"
+#include "support/test_volumes.h"
 #include "style/style.h"
 #include "style_edit.h"
 #include "support/raster_compare.h"
@@ -92,6 +94,72 @@ TEST_CASE("Style edits go through the strict reader and keep other labels as the
   CHECK(viewer::parse_value_word("0.5") == nlohmann::json(0.5));
   CHECK(viewer::parse_value_word("true") == nlohmann::json(true));
   CHECK(viewer::parse_value_word("page") == nlohmann::json("page"));
+}
+
+TEST_CASE("The worker runs previews in the background, keeps only the latest waiting one, and cancels", "[model]") {
+  const auto [volume, seg] = test::two_touching_balls({48, 32, 32});
+  const auto shared = std::make_shared<const Segmentation>(seg);
+  Style style;
+  style.default_label = LabelStyle{};
+  style.default_label->shading = ShadingLabelParams{};
+  style.default_label->outline = OutlineLabelParams{};
+  viewer::LiveRequest q;
+  q.style = style;
+  q.view = default_camera(volume, seg, style);
+  q.segmentation = shared;
+  q.segmentation_version = 1;
+  q.preview_px = 96;
+  viewer::IllustrationWorker worker(volume);
+  // Three previews at once: the first may already run; of the two waiting only the last is kept.
+  std::vector<std::uint64_t> ids;
+  for (double theta : {30.0, 60.0, 90.0}) {
+    q.style.light.theta_deg = theta;
+    ids.push_back(worker.submit(q));
+  }
+  worker.wait_idle();
+  const auto results = worker.take_results();
+  REQUIRE(!results.empty());
+  CHECK(results.size() <= 2);
+  CHECK(results.back().id == ids.back());
+  CHECK(results.back().style.light.theta_deg == 90);
+  CHECK(results.back().error.empty());
+  CHECK(results.back().camera.width_px == 96);
+  // The panels: final, label map, light, blurred light, three edge pictures, a picture per technique layer.
+  std::vector<std::string> titles;
+  for (const auto& p : results.back().panels) titles.push_back(p.title);
+  CHECK(titles.size() == 7 + 4);
+  CHECK(titles.front() == "Final");
+  CHECK(std::find(titles.begin(), titles.end(), "left ball/outline") != titles.end());
+  REQUIRE(results.back().legend.size() == 2);
+  CHECK(results.back().legend[1].name == "right ball");
+  // The same style again: nothing is remade.
+  worker.submit(q);
+  worker.wait_idle();
+  const auto again = worker.take_results();
+  REQUIRE(again.size() == 1);
+  CHECK(again[0].stats.layers_made == 0);
+  CHECK_FALSE(again[0].stats.cast);
+  // A large export cancelled at once finishes as cancelled and writes nothing.
+  const auto dir = scratch("worker_cancel");
+  viewer::LiveRequest big = q;
+  big.kind = viewer::LiveRequest::Kind::Export;
+  big.style.gbuffer.size_px = 4096;
+  big.outputs = {dir / "big.png"};
+  worker.submit(big);
+  worker.cancel();
+  worker.wait_idle();
+  const auto cancelled = worker.take_results();
+  CHECK(cancelled.size() <= 1);
+  if (!cancelled.empty()) CHECK(cancelled[0].cancelled);
+  CHECK_FALSE(std::filesystem::exists(dir / "big.png"));
+  // A bad parameter comes back as an error naming the key, not a crash.
+  viewer::LiveRequest bad = q;
+  bad.style.default_label->outline->width_pt = -1;
+  worker.submit(bad);
+  worker.wait_idle();
+  const auto failed = worker.take_results();
+  REQUIRE(failed.size() == 1);
+  CHECK(failed[0].error.find("outline") != std::string::npos);
 }
 
 TEST_CASE("Switching techniques and moving a parameter change the preview; the export equals siv render of the saved session",
