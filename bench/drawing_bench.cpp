@@ -81,7 +81,34 @@ void write_format(benchmark::State& state, Format format, bool varying) {
   results()[{format, varying}] = {total / static_cast<double>(n), bytes};
 }
 
+// render_grey in bands on 1 and 2 threads (RenderOptions::raster_threads, the viewer's previews use 2).
+std::map<int, double>& band_results() {
+  static std::map<int, double> r;
+  return r;
+}
+
+void grey_bands(benchmark::State& state, int threads) {
+  siv::render::RenderOptions o;
+  o.png_dpi = 150;
+  o.raster_threads = threads;
+  double total = 0;
+  std::int64_t n = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto img = siv::render::render_grey(drawing(true), o);
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++n;
+    benchmark::DoNotOptimize(img.grey.data());
+  }
+  band_results()[threads] = total / static_cast<double>(n);
+}
+
 void register_all() {
+  for (int threads : {1, 2, 1, 2})  // alternating, so a load change hits both
+    benchmark::RegisterBenchmark(("grey_bands/threads:" + std::to_string(threads)).c_str(),
+                                 [threads](benchmark::State& s) { grey_bands(s, threads); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(4);
   for (Format f : siv::render::all_formats())
     for (bool varying : {true, false}) {
       const std::string name =
@@ -107,5 +134,8 @@ int main(int argc, char** argv) {
                 1e3 * c->second.seconds, v->second.seconds / c->second.seconds, v->second.bytes, c->second.bytes,
                 static_cast<double>(v->second.bytes) / static_cast<double>(c->second.bytes));
   }
+  if (band_results().count(1) && band_results().count(2))
+    std::printf("\nrender_grey at 150 dpi: 1 band %.1f ms, 2 bands %.1f ms (x%.2f)\n", 1e3 * band_results()[1],
+                1e3 * band_results()[2], band_results()[1] / band_results()[2]);
   return 0;
 }

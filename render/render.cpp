@@ -40,6 +40,7 @@ void validate(const RenderOptions& o) {
   positive(o.flatten_px, "flatten_px");
   positive(o.min_width_pt, "min_width_pt");
   if (o.shade_levels < 2 || o.shade_levels > 65536) throw InputError({}, "shade_levels", "must lie in [2, 65536]");
+  if (o.raster_threads < 1 || o.raster_threads > 64) throw InputError({}, "raster_threads", "must lie in [1, 64]");
 }
 
 const char* format_name(Format f) { return row(f).name; }

@@ -24,6 +24,10 @@ struct RenderOptions {
   double min_width_pt = 0.15;    // width floor for strokes and dot diameters, so no line becomes a hairline
   int shade_levels = 128;        // quantisation of shade that varies along a stroke; 2..65536
   bool paint_paper = true;       // fill the page with the paper colour first (needed for white-on-black)
+  // PNG / render_grey: horizontal bands painted at once, 1..64. A few pixels of sampled rasters may differ
+  // by one grey level from one painting (pixman rounds through each band's matrix), so files whose bytes are
+  // compared (goldens, exports checked against `siv render`) keep 1; previews use more.
+  int raster_threads = 1;
 
   // The flattening tolerance in pt: flatten_px device pixels at max_print_dpi.
   double tolerance_pt() const { return flatten_px * 72.0 / max_print_dpi; }

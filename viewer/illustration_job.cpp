@@ -148,6 +148,7 @@ RgbaImage drawing_image(const Drawing& drawing, int longest_px) {
   render::RenderOptions o;
   o.png_dpi = std::max(1.0, longest_px / (std::max(drawing.width_mm, drawing.height_mm) / 25.4));
   o.max_print_dpi = o.png_dpi;  // varying-width strokes flattened for this raster, not for print
+  o.raster_threads = 2;         // the window thread is idle meanwhile
   const render::GreyImage g = render::render_grey(drawing, o);
   RgbaImage img = blank(g.width, g.height);
   for (std::size_t i = 0; i < g.grey.size(); ++i) {

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <functional>
 
+#include "core/error.h"
 #include "io/file_io.h"
 #include "render/render.h"
 #include "support/clients.h"
@@ -111,4 +112,30 @@ TEST_CASE("Golden comparison notices a changed picture", "[render][golden]") {
   const auto diff = siv::test::compare(siv::test::read_png(dir / "a.png"), siv::test::read_png(dir / "b.png"));
   INFO(siv::test::to_string(diff));
   CHECK(diff.blurred_max >= 8);
+}
+
+TEST_CASE("Painting in bands on several threads gives the pixels of one painting, within one grey level", "[render][golden]") {
+  // Strokes, dots, clipped rasters and both polarities; bands of uneven height (101 rows do not divide).
+  for (const siv::Drawing& d : {siv::test::skull_phantom(siv::Polarity::BlackOnWhite), siv::test::skull_phantom(siv::Polarity::WhiteOnBlack),
+                                siv::test::stroke_sheet(), siv::test::shaded_phantom_illustration()}) {
+    siv::render::RenderOptions one, three;
+    one.png_dpi = three.png_dpi = 101;
+    three.raster_threads = 3;
+    const auto a = siv::render::render_grey(d, one), b = siv::render::render_grey(d, three);
+    REQUIRE(a.width == b.width);
+    REQUIRE(a.height == b.height);
+    int differ = 0, worst = 0;
+    for (std::size_t i = 0; i < a.grey.size(); ++i) {
+      const int e = std::abs(int(a.grey[i]) - int(b.grey[i]));
+      differ += e != 0;
+      worst = std::max(worst, e);
+    }
+    INFO(differ << " of " << a.grey.size() << " pixels differ, by up to " << worst);
+    // Pixman samples a raster through the band's own matrix, so a few pixels round the other way.
+    CHECK(worst <= 1);
+    CHECK(differ <= static_cast<int>(a.grey.size() / 1000));
+  }
+  siv::render::RenderOptions bad;
+  bad.raster_threads = 0;
+  CHECK_THROWS_AS(siv::render::validate(bad), siv::InputError);
 }
