@@ -70,6 +70,26 @@ void pan(Camera& camera, double dx_px, double dy_px) {
   camera.centre_mm -= r.col(0) * (dx_px * s) + r.col(1) * (dy_px * s);
 }
 
+void resize_view(Camera& camera, int width_px, int height_px) {
+  width_px = std::max(1, width_px);
+  height_px = std::max(1, height_px);
+  if (camera.width_px == width_px && camera.height_px == height_px) return;
+  // extent_mm and fov_deg measure the height; the shorter side spans (shorter / height) of that.
+  const double before = static_cast<double>(std::min(camera.width_px, camera.height_px)) / camera.height_px;
+  const double after = static_cast<double>(std::min(width_px, height_px)) / height_px;
+  const double height_per_shorter = before / after;
+  if (height_per_shorter == 1) {
+    // The height is (and was) the shorter side: nothing to rescale.
+  } else if (camera.projection == Projection::Orthographic) {
+    camera.extent_mm = std::clamp(camera.extent_mm * height_per_shorter, 1e-3, 1e7);
+  } else {
+    const double t = std::tan(0.5 * camera.fov_deg * std::numbers::pi / 180) * height_per_shorter;
+    camera.fov_deg = std::clamp(2 * std::atan(t) * 180 / std::numbers::pi, 1e-3, 169.0);
+  }
+  camera.width_px = width_px;
+  camera.height_px = height_px;
+}
+
 void set_projection(Camera& camera, Projection projection) {
   if (camera.projection == projection) return;
   const double t = std::tan(0.5 * camera.fov_deg * std::numbers::pi / 180);

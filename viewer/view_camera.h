@@ -38,6 +38,12 @@ void zoom(Camera& camera, double factor);
 // Moves the view so the content follows the mouse by (dx, dy) image px.
 void pan(Camera& camera, double dx_px, double dy_px);
 
+// Gives the camera a view of width_px x height_px (a window resize, the panels shown or hidden) so the picture
+// stays framed: the look-at centre stays the image centre and the scale across the view's shorter side is
+// kept (orthographic: the mm it spans; perspective: its field of view), so what filled the shorter side
+// still does, whichever side that is now. Resizing back restores the camera. Sizes below 1 count as 1.
+void resize_view(Camera& camera, int width_px, int height_px);
+
 // Switches projection keeping the apparent size of the look-at plane: distance = extent / (2 tan(fov/2)).
 void set_projection(Camera& camera, Projection projection);
 

@@ -278,8 +278,8 @@ int ViewerApp::view_x() const { return show_ui_ ? 340 : 0; }
 void ViewerApp::update_camera_size() {
   int w = 0, h = 0;
   glfwGetFramebufferSize(window_, &w, &h);
-  camera_.width_px = std::max(1, w - view_x());
-  camera_.height_px = std::max(1, h);
+  // A resize (or the panels appearing) keeps the picture framed rather than cropping the narrower side.
+  resize_view(camera_, w - view_x(), h);
 }
 
 void ViewerApp::sync_gpu() {

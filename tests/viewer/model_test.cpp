@@ -170,3 +170,50 @@ TEST_CASE("A grow is one undo step through the core and matches its voxel count"
   CHECK(doc.segmentation().segments.size() == 1);
   CHECK(doc.operations().size() == 1);
 }
+
+TEST_CASE("A resize keeps the picture centred and its scale across the shorter side", "[viewer][model]") {
+  const Volume v = ball_volume();
+  for (Projection proj : {Projection::Orthographic, Projection::Perspective}) {
+    Camera c = default_view(v, 400, 300, proj);
+    rotate_view(c, camera_axis_rotation(1, 30));
+    pan(c, 20, -10);
+    const Camera start = c;
+    // The volume's horizontal spread in px, as a share of the view's shorter side, and where the look-at
+    // centre lands.
+    const auto spread = [&](const Camera& cam) {
+      double lo = 1e300, hi = -1e300;
+      for (const auto& p : volume_corners_mm(v)) {
+        const double x = image_from_world(cam, p).x();
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+      return (hi - lo) / std::min(cam.width_px, cam.height_px);
+    };
+    const double share = spread(c);
+    INFO((proj == Projection::Orthographic ? "orthographic" : "perspective"));
+    // Narrower than tall: the width is now the shorter side and the volume keeps its share of it, so a
+    // volume that fitted across the height still fits across the width.
+    resize_view(c, 200, 300);
+    CHECK(c.width_px == 200);
+    CHECK(c.height_px == 300);
+    CHECK(spread(c) == Approx(share).epsilon(1e-9));
+    const Eigen::Vector3d centre = image_from_world(c, c.centre_mm);
+    CHECK(centre.x() == Approx(100).margin(1e-9));
+    CHECK(centre.y() == Approx(150).margin(1e-9));
+    // Wider only: the height stays the shorter side, so px per mm do not change.
+    Camera wide = start;
+    resize_view(wide, 800, 300);
+    CHECK(spread(wide) * 300 == Approx(share * 300).epsilon(1e-9));
+    CHECK(wide.extent_mm == start.extent_mm);
+    CHECK(wide.fov_deg == start.fov_deg);
+    // Back to the start size restores the camera.
+    resize_view(c, 400, 300);
+    CHECK(c.extent_mm == Approx(start.extent_mm).epsilon(1e-12));
+    CHECK(c.fov_deg == Approx(start.fov_deg).epsilon(1e-12));
+    CHECK(spread(c) == Approx(share).epsilon(1e-9));
+    // A degenerate size is clamped, not stored.
+    resize_view(c, 0, -5);
+    CHECK(c.width_px == 1);
+    CHECK(c.height_px == 1);
+  }
+}
