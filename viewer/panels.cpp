@@ -184,6 +184,8 @@ void ViewerApp::panel_view() {
   if (ImGui::Checkbox("Box", &show_box_)) changed();
   ImGui::SameLine();
   if (ImGui::Checkbox("Segment colours", &show_segments_)) changed();
+  ImGui::SameLine();
+  if (ImGui::Checkbox("Lighting", &lighting_)) changed();
   ImGui::TextDisabled("drag: rotate, shift/middle drag: pan, wheel: zoom");
   // The clipping plane.
   if (ImGui::Checkbox("Clipping plane", &clip_.enabled)) changed();

@@ -58,6 +58,7 @@ const std::vector<Syntax>& table() {
       {"clip-grow", {A::OnOff}, 0, "clip-grow on|off         the plane also truncates growing"},
       {"segments", {A::OnOff}, 0, "segments on|off          show segment colours"},
       {"box", {A::OnOff}, 0, "box on|off               the bounding box"},
+      {"lighting", {A::OnOff}, 0, "lighting on|off          shade the volume by its gradient (a light fixed to the camera)"},
       {"ui", {A::OnOff}, 0, "ui on|off                the panels (scripted runs start with them off)"},
       {"quality", {A::Quality}, 0, "quality full|moving      draw as when still, or as while dragging"},
       {"speed", {A::Number, A::Number, A::Number}, 0, "speed SCALE MOVING FULL      while moving: target 1/SCALE, slices MOVING voxels apart; still: FULL apart"},

@@ -33,6 +33,13 @@ struct SliceGeometry {
 SliceGeometry view_aligned_slices(const Eigen::Affine3d& world_from_voxel, const VoxelBox& box, const Camera& camera,
                                   double spacing_mm, const std::optional<ClipPlane>& clip);
 
+// The same slices cut only from `cells` (disjoint boxes of one grid, visible_cells' output): each slice is
+// the pieces where its plane crosses the cells, all of one slice before any of the next (farthest first).
+// Pieces of one slice never overlap, so their order within the slice does not matter, and neighbouring
+// pieces share their edge exactly (same corners, same arithmetic), so no pixel is blended twice or missed.
+SliceGeometry view_aligned_slices(const Eigen::Affine3d& world_from_voxel, const std::vector<VoxelBox>& cells, const Camera& camera,
+                                  double spacing_mm, const std::optional<ClipPlane>& clip);
+
 // The polygon (ordered, convex) where the plane normal . x = d cuts the box; empty if it misses.
 std::vector<Eigen::Vector3d> plane_box_polygon(const VoxelBox& box, const Eigen::Vector3d& normal, double d);
 

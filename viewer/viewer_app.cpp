@@ -324,6 +324,7 @@ void ViewerApp::draw_frame(bool moving, bool with_ui, bool reuse_slices) {
     p.show_segments = show_segments_;
     p.segment_opacity = segment_opacity_;
     p.show_box = show_box_;
+    p.lighting = lighting_;
     renderer_->draw(p, view_x(), 0, camera_.width_px, camera_.height_px, reuse_slices);
   }
   if (with_ui) {
@@ -512,6 +513,7 @@ void ViewerApp::run_command(const ScriptCommand& c) {
   } else if (n == "clip-grow") clip_.truncates_growth = script_on(c, 0);
   else if (n == "segments") show_segments_ = script_on(c, 0);
   else if (n == "box") show_box_ = script_on(c, 0);
+  else if (n == "lighting") lighting_ = script_on(c, 0);
   else if (n == "ui") {
     show_ui_ = script_on(c, 0);
     update_camera_size();
@@ -570,12 +572,12 @@ void ViewerApp::benchmark_rotate(int frames) {
   sync_gpu();
   glFinish();
   const double tf_s = std::chrono::duration<double>(clock::now() - t2).count();
-  char line[400];
+  char line[480];
   std::snprintf(line, sizeof line,
-                "benchmark: view %d x %d, moving target %d x %d at %.1f voxel steps: %.1f frames/s (%.1f ms/frame, %d frames); "
+                "benchmark: view %d x %d, panels %s, lighting %s, moving target %d x %d at %.1f voxel steps: %.1f frames/s (%.1f ms/frame, %d frames); "
                 "full quality (%.1f voxel steps): %.0f ms per frame, %.0f ms after the mouse stops (settle %.0f ms); "
                 "classification change: %.1f ms before the next frame",
-                camera_.width_px, camera_.height_px, camera_.width_px / speed_.moving_scale, camera_.height_px / speed_.moving_scale,
+                camera_.width_px, camera_.height_px, show_ui_ ? "on" : "off", lighting_ ? "on" : "off", camera_.width_px / speed_.moving_scale, camera_.height_px / speed_.moving_scale,
                 speed_.moving_step, frames / moving_s, 1000 * moving_s / frames, frames, speed_.full_step, 1000 * full_s,
                 1000 * (full_s + speed_.settle_s), 1000 * speed_.settle_s, 1000 * tf_s);
   report(line);

@@ -136,6 +136,7 @@ class ViewerApp {
   std::vector<float> histogram_;  // log counts over the value range, 0..1, for the classification graphs
   int drag_channel_ = -1, drag_point_ = -1;
   bool force_moving_ = false;     // script "quality moving"
+  bool lighting_ = true;
 };
 
 }  // namespace siv::viewer

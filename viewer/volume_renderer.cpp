@@ -11,6 +11,10 @@ namespace siv::viewer {
 namespace {
 
 constexpr int kTfTableSize = 4096;
+// Empty-space cells of 2^3 bricks (16^3 voxels). On the sample CT under the bone preset they keep about
+// half the fragments of the one visible box (the brain inside the skull, the air beside the face) for a
+// few thousand more triangles per frame; 8^3-voxel cells cost more on the CPU than they save.
+constexpr int kCellBricks = 2;
 
 const char* kSliceVertex = R"(#version 330 core
 layout(location = 0) in vec3 voxel;
@@ -23,10 +27,14 @@ void main() {
 }
 )";
 
-// Premultiplied colour, composited back to front with (ONE, ONE_MINUS_SRC_ALPHA).
+// Premultiplied colour, composited back to front with (ONE, ONE_MINUS_SRC_ALPHA). The volume texel holds the
+// gradient (rgb, shading_texels' encoding: length = strength) and the value (a).
 const char* kSliceFragment = R"(#version 330 core
 in vec3 tc;
 uniform sampler3D volume_tex;
+uniform bool lighting;
+uniform vec3 light_dir;   // world, unit, towards the light
+uniform vec3 half_dir;    // world, unit, Blinn's halfway vector between light_dir and the eye
 uniform sampler1D tf_tex;
 uniform usampler3D label_tex;
 uniform sampler2D segment_tex;
@@ -37,8 +45,8 @@ uniform float segment_step;
 uniform float segment_opacity;
 out vec4 colour;
 void main() {
-  float t = texture(volume_tex, tc).r;
-  vec4 c = texture(tf_tex, t * tf_map.x + tf_map.y);
+  vec4 v = texture(volume_tex, tc);
+  vec4 c = texture(tf_tex, v.a * tf_map.x + tf_map.y);
   if (show_segments) {
     uint id = texelFetch(label_tex, clamp(ivec3(tc * vec3(size)), ivec3(0), size - 1), 0).r;
     if (id != 0u) {
@@ -53,6 +61,18 @@ void main() {
     }
   }
   if (c.a < 0.0005) discard;
+  if (lighting) {
+    // Two-sided (the gradient points into the denser side, and the clipping plane shows inner faces), and
+    // faded out where the gradient is weak: there its direction is noise.
+    vec3 g = v.rgb * 2.0 - 1.0;
+    float m = length(g);
+    vec3 n = g / max(m, 1e-4);
+    float diffuse = abs(dot(n, light_dir));
+    float h = abs(dot(n, half_dir));
+    float h2 = h * h, h4 = h2 * h2, h8 = h4 * h4;
+    vec3 lit = c.rgb * (0.3 + 0.8 * diffuse) + 0.25 * h8 * h8;
+    c.rgb = min(mix(c.rgb, lit, smoothstep(0.03, 0.25, m)), vec3(1.0));
+  }
   colour = vec4(c.rgb * c.a, c.a);
 }
 )";
@@ -162,31 +182,25 @@ void VolumeRenderer::set_volume(const Volume& volume, const ValueRange& range) {
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3d);
   if (size_.x > max3d || size_.y > max3d || size_.z > max3d)
     throw InputError(volume.source_path, "size", to_string(size_) + " exceeds the GL's 3D texture limit of " + std::to_string(max3d));
-  // Intensities normalised over the range into 16 bits.
-  std::vector<std::uint8_t> texels(static_cast<std::size_t>(size_.count()));
-  const double scale = range.max > range.min ? 255.0 / (range.max - range.min) : 0;
-  visit_voxels(volume, [&](const auto& a) {
-    const auto src = a.data();
-    for (std::size_t i = 0; i < texels.size(); ++i) {
-      const double v = static_cast<double>(src[i]);
-      texels[i] = std::isnan(v) ? 0 : static_cast<std::uint8_t>(std::clamp((v - range.min) * scale + 0.5, 0.0, 255.0));
-    }
-  });
+  // Values and gradients in one RGBA8 texel: one fetch per fragment shades it, and llvmpipe samples RGBA8 as
+  // fast as R8 (TOOLCHAIN.md 2).
+  const std::vector<std::uint8_t> texels = shading_texels(volume, range);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
   glPixelStorei(GL_UNPACK_IMAGE_HEIGHT, 0);
   glBindTexture(GL_TEXTURE_3D, volume_tex_.get());
-  glTexImage3D(GL_TEXTURE_3D, 0, GL_R8, static_cast<GLsizei>(size_.x), static_cast<GLsizei>(size_.y),
-               static_cast<GLsizei>(size_.z), 0, GL_RED, GL_UNSIGNED_BYTE, texels.data());
+  glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA8, static_cast<GLsizei>(size_.x), static_cast<GLsizei>(size_.y),
+               static_cast<GLsizei>(size_.z), 0, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
   set_texture_params(GL_TEXTURE_3D, GL_LINEAR);
   // Labels start empty.
-  std::vector<std::uint16_t> zero(texels.size(), 0);
+  std::vector<std::uint16_t> zero(static_cast<std::size_t>(size_.count()), 0);
   glBindTexture(GL_TEXTURE_3D, label_tex_.get());
   glTexImage3D(GL_TEXTURE_3D, 0, GL_R16UI, static_cast<GLsizei>(size_.x), static_cast<GLsizei>(size_.y),
                static_cast<GLsizei>(size_.z), 0, GL_RED_INTEGER, GL_UNSIGNED_SHORT, zero.data());
   set_texture_params(GL_TEXTURE_3D, GL_NEAREST);
   has_labels_texture_ = true;
   label_bounds_ = {};
+  cells_dirty_ = true;
   bricks_ = brick_ranges(volume);
   tf_step_ratio_ = -1;
   if (has_tf_) set_classification(tf_);
@@ -220,6 +234,7 @@ void VolumeRenderer::update_labels(const Array3<std::uint16_t>& labels, const Bo
             label_bounds_.lo = {std::min(label_bounds_.lo.x, x), std::min(label_bounds_.lo.y, y), std::min(label_bounds_.lo.z, z)};
             label_bounds_.hi = {std::max(label_bounds_.hi.x, x + 1), std::max(label_bounds_.hi.y, y + 1), std::max(label_bounds_.hi.z, z + 1)};
           }
+          cells_dirty_ = true;
         }
   check_gl("update_labels");
 }
@@ -245,7 +260,8 @@ void VolumeRenderer::set_classification(const TransferFunction& tf) {
   const auto table = tf_table(tf, kTfTableSize, 1.0);
   std::vector<float> alpha(table.size());
   for (std::size_t i = 0; i < table.size(); ++i) alpha[i] = table[i][3];
-  visible_ = visible_box(bricks_, size_, alpha, tf.lo_value, tf.hi_value);
+  alpha_table_ = std::move(alpha);
+  cells_dirty_ = true;
 }
 
 void VolumeRenderer::upload_tf_table(double step_ratio) {
@@ -304,17 +320,25 @@ FrameStats VolumeRenderer::draw(const FrameParams& p, int view_x, int view_y, in
   if (has_tf_ && size_.count() > 0) {
     const double step_ratio = p.slice_spacing_mm / reference_spacing_mm_;
     if (std::abs(step_ratio - tf_step_ratio_) > 1e-9) upload_tf_table(step_ratio);
-    VoxelBox box{Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d(size_.x - 0.5, size_.y - 0.5, size_.z - 0.5)};
+    const VoxelBox whole{Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d(size_.x - 0.5, size_.y - 0.5, size_.z - 0.5)};
+    const bool keep_labels = p.show_segments && !label_bounds_.empty();
+    SliceGeometry g;
     if (p.skip_empty_space) {
-      VoxelBox keep = visible_;
-      if (p.show_segments && !label_bounds_.empty()) {
-        const Eigen::Vector3d llo(label_bounds_.lo.x - 0.5, label_bounds_.lo.y - 0.5, label_bounds_.lo.z - 0.5);
-        const Eigen::Vector3d lhi(label_bounds_.hi.x - 0.5, label_bounds_.hi.y - 0.5, label_bounds_.hi.z - 0.5);
-        keep = keep.empty() ? VoxelBox{llo, lhi} : VoxelBox{keep.lo.cwiseMin(llo), keep.hi.cwiseMax(lhi)};
+      if (cells_dirty_ || keep_labels != cells_keep_labels_) {
+        VoxelBox labelled;
+        if (keep_labels)
+          labelled = {Eigen::Vector3d(label_bounds_.lo.x - 0.5, label_bounds_.lo.y - 0.5, label_bounds_.lo.z - 0.5),
+                      Eigen::Vector3d(label_bounds_.hi.x - 0.5, label_bounds_.hi.y - 0.5, label_bounds_.hi.z - 0.5)};
+        // One texture step of margin: the 8-bit value the shader classifies may exceed the brick's maximum.
+        visible_cells_ = visible_cells(bricks_, size_, alpha_table_, tf_.lo_value, tf_.hi_value, kCellBricks, labelled,
+                                       (range_.max - range_.min) / 255);
+        cells_dirty_ = false;
+        cells_keep_labels_ = keep_labels;
       }
-      box = keep;
+      g = view_aligned_slices(world_from_voxel_, visible_cells_, p.camera, p.slice_spacing_mm, p.clip);
+    } else {
+      g = view_aligned_slices(world_from_voxel_, whole, p.camera, p.slice_spacing_mm, p.clip);
     }
-    const SliceGeometry g = view_aligned_slices(world_from_voxel_, box, p.camera, p.slice_spacing_mm, p.clip);
     stats.slices = g.slice_count;
     stats.triangles = g.triangles.size() / 3;
     if (!g.triangles.empty()) {
@@ -335,6 +359,15 @@ FrameStats VolumeRenderer::draw(const FrameParams& p, int view_x, int view_y, in
       glUniform1i(uniform(slice_program_, "show_segments"), p.show_segments && !label_bounds_.empty() ? 1 : 0);
       glUniform1f(uniform(slice_program_, "segment_step"), static_cast<float>(step_ratio));
       glUniform1f(uniform(slice_program_, "segment_opacity"), p.segment_opacity);
+      // A light fixed to the camera, above and left of the eye (camera x right, y down, z forward), so the
+      // form reads as under a lamp over the viewer's shoulder and silhouettes do not all go dark.
+      const Eigen::Matrix3d r = p.camera.world_from_camera.toRotationMatrix();
+      const Eigen::Vector3d light = (r * Eigen::Vector3d(-0.35, -0.45, -1)).normalized();
+      const Eigen::Vector3d to_eye = -view_direction(p.camera);
+      const Eigen::Vector3f l = light.cast<float>(), h = (light + to_eye).normalized().cast<float>();
+      glUniform1i(uniform(slice_program_, "lighting"), p.lighting ? 1 : 0);
+      glUniform3f(uniform(slice_program_, "light_dir"), l.x(), l.y(), l.z());
+      glUniform3f(uniform(slice_program_, "half_dir"), h.x(), h.y(), h.z());
       glActiveTexture(GL_TEXTURE0);
       glBindTexture(GL_TEXTURE_3D, volume_tex_.get());
       glActiveTexture(GL_TEXTURE1);

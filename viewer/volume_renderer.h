@@ -1,9 +1,12 @@
 // Texture-based volume rendering of the classified volume (thesis 5.2.2) in OpenGL 3.3 core: the intensities
-// in a 3D texture (16-bit, trilinear), classified per fragment through a lookup table of the four
-// classification functions (post-classification: a change of the functions uploads 4096 texels, not the
-// volume), segment ids in a second 3D texture (nearest) with a colour table, view-aligned slices composited
-// back to front into an off-screen target that is scaled onto the window, then the bounding box (back edges
-// stippled and dim, thesis figure 5.1) and the clipping plane's outline at window resolution.
+// in a 3D texture (8-bit, trilinear) beside their world-space gradient (same texel, so shading costs no extra
+// fetch), classified per fragment through a lookup table of the four classification functions
+// (post-classification: a change of the functions uploads 4096 texels, not the volume) and lit by a light
+// fixed to the camera (ambient + diffuse + a little specular, Blinn-Phong on the gradient), segment ids in a
+// second 3D texture (nearest) with a colour table, view-aligned slices cut only from the cells the
+// classification makes visible and composited back to front into an off-screen target that is scaled onto
+// the window, then the bounding box (back edges stippled and dim, thesis figure 5.1) and the clipping plane's
+// outline at window resolution.
 #pragma once
 
 #include <array>
@@ -31,7 +34,8 @@ struct FrameParams {
   bool show_segments = true;
   float segment_opacity = 0.5f;          // a visible segment voxel's opacity per reference distance, times its colour's alpha
   bool show_box = true, show_clip_outline = true;
-  bool skip_empty_space = true;          // slice only the box of bricks the classification makes visible
+  bool skip_empty_space = true;          // slice only the cells of bricks the classification makes visible
+  bool lighting = true;                  // shade by the gradient; off: the classified colour as it is
   std::array<float, 3> background{0.08f, 0.08f, 0.09f};
 };
 
@@ -45,7 +49,8 @@ class VolumeRenderer {
  public:
   VolumeRenderer();  // compiles the shaders; needs a current GL 3.3 core context; throws siv::Error
 
-  // Uploads the intensities (normalised over `range` into 16 bits) and computes the brick ranges.
+  // Uploads the intensities (normalised over `range` into 8 bits) with their gradients (shading_texels) and
+  // computes the brick ranges.
   void set_volume(const Volume& volume, const ValueRange& range);
   // Uploads the labels inside `box` (all of them when the texture is new); a no-op for an empty box.
   void update_labels(const Array3<std::uint16_t>& labels, const Box3& box);
@@ -83,7 +88,9 @@ class VolumeRenderer {
   TransferFunction tf_;
   bool has_tf_ = false;
   double tf_step_ratio_ = -1;  // of the uploaded table
-  VoxelBox visible_;
+  std::vector<VoxelBox> visible_cells_;  // of visible_cells, for the classification and label_bounds_
+  bool cells_dirty_ = true, cells_keep_labels_ = false;
+  std::vector<float> alpha_table_;  // the classification's opacities (kTfTableSize over tf_'s range)
   Box3 label_bounds_;  // grows as labels arrive, so segment voxels are never skipped as empty
   bool has_labels_texture_ = false;
 };

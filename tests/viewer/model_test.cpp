@@ -2,10 +2,13 @@
 // is the view on screen), the trackball, slicing, picking, classification, scripts and undo steps.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/error.h"
 #include "document.h"
+#include "empty_space.h"
 #include "phantom/phantoms.h"
 #include "picking.h"
 #include "script.h"
@@ -216,4 +219,125 @@ TEST_CASE("A resize keeps the picture centred and its scale across the shorter s
     CHECK(c.width_px == 1);
     CHECK(c.height_px == 1);
   }
+}
+
+TEST_CASE("Slices cut from cells cover the one box's slices exactly, also where slices lie on cell faces", "[viewer][model]") {
+  // 32 x 32 x 16 voxels: the centre lies on a voxel face, so the anterior view's slices, 1 mm apart from it,
+  // all lie on voxel faces and every 8th on a face between cells.
+  PhantomParams pp;
+  pp.size = {32, 32, 16};
+  pp.spacing_mm = Eigen::Vector3d(0.9570312, 0.9570312, 1.5);  // the sample CT's
+  Volume v = make_phantom(Sphere{Eigen::Vector3d::Zero(), 10}, pp);
+  // Rows stored back to front, as the sample CT's: the depths of faces then round differently from the
+  // slices' (the bug this guards against dropped such slices from both cells beside the face).
+  v.direction = Eigen::Vector3d(1, -1, 1).asDiagonal();
+  v.origin_mm = Eigen::Vector3d(0, 31 * 0.9570312, 0);
+  const BrickRanges bricks = brick_ranges(v);
+  const std::vector<float> everything(64, 1.0f);
+  const auto cells = visible_cells(bricks, v.size(), everything, -2000, 2000, 1);
+  REQUIRE(cells.size() == 4 * 4 * 2);
+  const VoxelBox whole{Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d(31.5, 31.5, 15.5)};
+  for (int view = 0; view < 2; ++view) {
+    Camera c = default_view(v, 200, 200);
+    if (view == 1) rotate_view(c, camera_axis_rotation(1, 33) * camera_axis_rotation(0, -21));
+    const std::optional<ClipPlane> clip = view == 1 ? std::optional<ClipPlane>(ClipPlane{Eigen::Vector3d(1, 0.3, 0.2), 18}) : std::nullopt;
+    const Eigen::Vector3d f = view_direction(c);
+    // The area of each slice (world mm^2), keyed by its depth in spacings from the look-at centre.
+    const auto areas = [&, spacing = v.spacing_mm.minCoeff()](const SliceGeometry& g) {
+      std::map<long, double> a;
+      for (std::size_t i = 0; i < g.triangles.size(); i += 3) {
+        const Eigen::Vector3d p0 = v.world_from_voxel() * g.triangles[i].cast<double>();
+        const Eigen::Vector3d p1 = v.world_from_voxel() * g.triangles[i + 1].cast<double>();
+        const Eigen::Vector3d p2 = v.world_from_voxel() * g.triangles[i + 2].cast<double>();
+        a[std::lround((f.dot(p0) - f.dot(c.centre_mm)) / spacing)] += 0.5 * (p1 - p0).cross(p2 - p0).norm();
+      }
+      return a;
+    };
+    const double spacing = v.spacing_mm.minCoeff();
+    const auto from_box = areas(view_aligned_slices(v.world_from_voxel(), whole, c, spacing, clip));
+    const auto from_cells = areas(view_aligned_slices(v.world_from_voxel(), cells, c, spacing, clip));
+    INFO("view " << view);
+    REQUIRE(from_box.size() > 20);
+    CHECK(from_cells.size() >= from_box.size() - 2);
+    // A slice on the volume's own outer face has no thickness and samples the texture's clamped edge: which
+    // pieces of it are drawn is a matter of rounding, for the one box as for the cells.
+    double s_lo = 1e300, s_hi = -1e300;
+    for (const auto& p : volume_corners_mm(v)) {
+      s_lo = std::min(s_lo, f.dot(p - c.centre_mm) / spacing);
+      s_hi = std::max(s_hi, f.dot(p - c.centre_mm) / spacing);
+    }
+    for (const auto& [k, area] : from_box) {
+      if (std::abs(static_cast<double>(k) - s_lo) < 1e-6 || std::abs(static_cast<double>(k) - s_hi) < 1e-6) continue;
+      INFO("slice " << k << " spacings deep");
+      CHECK(from_cells.count(k) == 1);
+      if (from_cells.count(k)) CHECK(from_cells.at(k) == Approx(area).epsilon(1e-4));
+    }
+  }
+}
+
+TEST_CASE("Visible cells keep every cell that can sample a visible voxel and drop the air", "[viewer][model]") {
+  const Volume v = ball_volume();  // 33 x 33 x 17, a 10 mm ball of 1000 in -1000
+  const BrickRanges bricks = brick_ranges(v);
+  std::vector<float> above_zero(256, 0.0f);  // over -1000..1000: visible from 0 up
+  for (std::size_t i = 128; i < above_zero.size(); ++i) above_zero[i] = 1.0f;
+  const auto cells = visible_cells(bricks, v.size(), above_zero, -1000, 1000, 1);
+  CHECK(cells.size() < 5 * 5 * 3);  // the corner cells hold only air
+  CHECK(!cells.empty());
+  const Size3 n = v.size();
+  for (std::int64_t z = 0; z < n.z; ++z)
+    for (std::int64_t y = 0; y < n.y; ++y)
+      for (std::int64_t x = 0; x < n.x; ++x) {
+        if (v.value(x, y, z) <= 0) continue;
+        // Trilinear samples up to one voxel away read this voxel: every cell within reach must be kept.
+        for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(-1, -1, -1)}) {
+          const Eigen::Vector3d p = Eigen::Vector3d(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z)) + 0.99 * d;
+          const bool kept = std::any_of(cells.begin(), cells.end(),
+                                        [&](const VoxelBox& b) { return (p.array() >= b.lo.array()).all() && (p.array() <= b.hi.array()).all(); });
+          if (!kept) FAIL_CHECK("voxel (" << x << ", " << y << ", " << z << ") + " << d.transpose() << " lies in a dropped cell");
+        }
+      }
+  // Labelled voxels' bounds keep their cells too.
+  const VoxelBox corner{Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d::Constant(1.5)};
+  const auto with_labels = visible_cells(bricks, v.size(), above_zero, -1000, 1000, 1, corner);
+  CHECK(with_labels.size() == cells.size() + 1);
+}
+
+TEST_CASE("Shading texels hold the value and the world-space gradient of anisotropic voxels", "[viewer][model]") {
+  // A soft-edged ball on 1 x 1 x 2 mm voxels: on its surface the gradient points to the centre (the
+  // inside is denser). A voxel-space gradient would tilt it towards z by up to 18 degrees.
+  PhantomParams pp;
+  pp.size = {41, 41, 21};
+  pp.spacing_mm = Eigen::Vector3d(1, 1, 2);
+  pp.edge_width_voxels = 3;
+  const Volume v = make_phantom(Sphere{Eigen::Vector3d::Zero(), 14}, pp);
+  const ValueRange range = value_range(v);
+  const auto texels = shading_texels(v, range);
+  REQUIRE(texels.size() == 4 * static_cast<std::size_t>(v.size().count()));
+  const Size3 n = v.size();
+  double worst = 1, sum = 0;
+  int count = 0;
+  for (std::int64_t z = 1; z + 1 < n.z; ++z)
+    for (std::int64_t y = 1; y + 1 < n.y; ++y)
+      for (std::int64_t x = 1; x + 1 < n.x; ++x) {
+        const std::size_t k = 4 * static_cast<std::size_t>(x + n.x * (y + n.y * z));
+        const double value = v.value(x, y, z);
+        CHECK(std::abs(texels[k + 3] - (value - range.min) / (range.max - range.min) * 255) <= 0.51);
+        const Eigen::Vector3d p = v.world_from_voxel() * Eigen::Vector3d(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z));
+        if (std::abs(p.norm() - 14) > 1) continue;  // on the surface
+        const Eigen::Vector3d g(texels[k] / 127.5 - 1, texels[k + 1] / 127.5 - 1, texels[k + 2] / 127.5 - 1);
+        CHECK(g.norm() > 0.9);  // a strong edge is a unit vector
+        const double d = g.normalized().dot(-p.normalized());
+        worst = std::min(worst, d);
+        sum += d;
+        ++count;
+      }
+  REQUIRE(count > 500);
+  INFO("mean cos " << sum / count << ", worst " << worst);
+  CHECK(sum / count > 0.995);
+  CHECK(worst > 0.97);
+  // Deep inside and far outside the values are flat: a short vector (no direction to shade by).
+  const std::size_t centre = 4 * static_cast<std::size_t>(20 + n.x * (20 + n.y * 10));
+  CHECK(std::abs(texels[centre] - 127.5) <= 1);
+  CHECK(std::abs(texels[centre + 1] - 127.5) <= 1);
+  CHECK(std::abs(texels[centre + 2] - 127.5) <= 1);
 }

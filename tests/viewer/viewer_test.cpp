@@ -234,3 +234,39 @@ TEST_CASE("Bad script lines and a missing volume fail clearly with a non-zero ex
   CHECK(r.status == 2);
   CHECK(r.err.find("pick a seed first") != std::string::npos);
 }
+
+TEST_CASE("Lighting shades the ball brighter towards the light, and lighting off leaves it flat", "[viewer][gl][golden]") {
+  const auto dir = scratch("lighting");
+  const auto ball = write_ball(dir);
+  // The light sits above and left of the eye: the ball's upper-left quarter faces it, its lower-right
+  // quarter faces away. Without lighting the two are mirror images of one flat disc.
+  const Run r = viewer(dir, "load " + ball.string() + "\nsize 240 240\nbox off\nlighting off\nscreenshot " + (dir / "flat.png").string() +
+                                "\nlighting on\nscreenshot " + (dir / "lit.png").string() + "\n");
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const auto quarter_means = [](const test::GreyImage& g) {
+    // The mean of the disc's pixels (brighter than the background) in the upper-left and lower-right quarters.
+    double sum[2] = {0, 0};
+    int n[2] = {0, 0};
+    for (int y = 0; y < g.height; ++y)
+      for (int x = 0; x < g.width; ++x) {
+        if (g.at(x, y) <= 45) continue;
+        const int q = x < g.width / 2 && y < g.height / 2 ? 0 : x >= g.width / 2 && y >= g.height / 2 ? 1 : -1;
+        if (q < 0) continue;
+        sum[q] += g.at(x, y);
+        ++n[q];
+      }
+    return std::array<double, 3>{n[0] ? sum[0] / n[0] : 0, n[1] ? sum[1] / n[1] : 0, static_cast<double>(std::min(n[0], n[1]))};
+  };
+  const auto flat = quarter_means(test::read_png(dir / "flat.png"));
+  const auto lit = quarter_means(test::read_png(dir / "lit.png"));
+  INFO("flat: upper-left " << flat[0] << ", lower-right " << flat[1] << "; lit: " << lit[0] << ", " << lit[1]);
+  REQUIRE(flat[2] > 1000);  // the disc is there in both
+  REQUIRE(lit[2] > 1000);
+  CHECK(std::abs(flat[0] - flat[1]) < 3);
+  CHECK(lit[0] > lit[1] + 15);
+  // A bad argument is refused before anything runs.
+  const Run bad = viewer(dir, "load " + ball.string() + "\nlighting maybe\n");
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("expected on or off") != std::string::npos);
+}
