@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 
@@ -551,8 +552,12 @@ void ViewerApp::benchmark_rotate(int frames) {
     glfwSwapBuffers(window_);
     glfwPollEvents();
   };
+  // Process CPU time (every thread, llvmpipe's included) beside the wall time: other jobs on the cores
+  // stretch the wall time by 2-3x, the CPU time far less, so it compares settings on a busy machine.
+  const auto cpu_s = [] { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
   frame(true);  // warm up: shader compilation, target allocation
   glFinish();
+  const double c0 = cpu_s();
   const auto t0 = clock::now();
   for (int i = 0; i < frames; ++i) {
     rotate_view(camera_, camera_axis_rotation(1, 360.0 / std::max(frames, 1)));
@@ -560,11 +565,14 @@ void ViewerApp::benchmark_rotate(int frames) {
   }
   glFinish();
   const double moving_s = std::chrono::duration<double>(clock::now() - t0).count();
+  const double moving_cpu_s = cpu_s() - c0;
   // The full frame as it follows a stop: the settle delay plus the frame.
+  const double c1 = cpu_s();
   const auto t1 = clock::now();
   frame(false);
   glFinish();
   const double full_s = std::chrono::duration<double>(clock::now() - t1).count();
+  const double full_cpu_s = cpu_s() - c1;
   // A change of the classification: the table, the visible box and a full frame.
   const auto t2 = clock::now();
   tf_.channels[3][2].y *= 0.9f;
@@ -574,11 +582,11 @@ void ViewerApp::benchmark_rotate(int frames) {
   const double tf_s = std::chrono::duration<double>(clock::now() - t2).count();
   char line[480];
   std::snprintf(line, sizeof line,
-                "benchmark: view %d x %d, panels %s, lighting %s, moving target %d x %d at %.1f voxel steps: %.1f frames/s (%.1f ms/frame, %d frames); "
-                "full quality (%.1f voxel steps): %.0f ms per frame, %.0f ms after the mouse stops (settle %.0f ms); "
+                "benchmark: view %d x %d, panels %s, lighting %s, moving target %d x %d at %.1f voxel steps: %.1f frames/s (%.1f ms/frame, %.1f CPU-ms/frame, %d frames); "
+                "full quality (%.1f voxel steps): %.0f ms per frame (%.0f CPU-ms), %.0f ms after the mouse stops (settle %.0f ms); "
                 "classification change: %.1f ms before the next frame",
                 camera_.width_px, camera_.height_px, show_ui_ ? "on" : "off", lighting_ ? "on" : "off", camera_.width_px / speed_.moving_scale, camera_.height_px / speed_.moving_scale,
-                speed_.moving_step, frames / moving_s, 1000 * moving_s / frames, frames, speed_.full_step, 1000 * full_s,
+                speed_.moving_step, frames / moving_s, 1000 * moving_s / frames, 1000 * moving_cpu_s / frames, frames, speed_.full_step, 1000 * full_s, 1000 * full_cpu_s,
                 1000 * (full_s + speed_.settle_s), 1000 * speed_.settle_s, 1000 * tf_s);
   report(line);
 }

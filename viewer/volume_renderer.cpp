@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "core/error.h"
 #include "view_camera.h"
@@ -29,10 +30,11 @@ void main() {
 
 // Premultiplied colour, composited back to front with (ONE, ONE_MINUS_SRC_ALPHA). The volume texel holds the
 // gradient (rgb, shading_texels' encoding: length = strength) and the value (a).
-const char* kSliceFragment = R"(#version 330 core
+// Compiled twice, with LIGHTING 1 and 0: llvmpipe runs both sides of a branch (masked), so a uniform switch
+// would make the unlit picture pay for the gradient fetch (measured: the unlit frame cost as much as the lit).
+const char* kSliceFragment = R"(
 in vec3 tc;
 uniform sampler3D volume_tex;
-uniform bool lighting;
 uniform vec3 light_dir;   // world, unit, towards the light
 uniform vec3 half_dir;    // world, unit, Blinn's halfway vector between light_dir and the eye
 uniform sampler1D tf_tex;
@@ -61,7 +63,8 @@ void main() {
     }
   }
   if (c.a < 0.0005) discard;
-  if (lighting) {
+#if LIGHTING
+  {
     // Two-sided (the gradient points into the denser side, and the clipping plane shows inner faces), and
     // faded out where the gradient is weak: there its direction is noise.
     vec3 g = v.rgb * 2.0 - 1.0;
@@ -73,6 +76,7 @@ void main() {
     vec3 lit = c.rgb * (0.3 + 0.8 * diffuse) + 0.25 * h8 * h8;
     c.rgb = min(mix(c.rgb, lit, smoothstep(0.03, 0.25, m)), vec3(1.0));
   }
+#endif
   colour = vec4(c.rgb * c.a, c.a);
 }
 )";
@@ -142,7 +146,8 @@ void add_line(std::vector<LineVertex>& out, const Eigen::Vector3d& a, const Eige
 }  // namespace
 
 VolumeRenderer::VolumeRenderer() {
-  slice_program_ = make_program("slice", kSliceVertex, kSliceFragment);
+  slice_program_ = make_program("slice", kSliceVertex, (std::string("#version 330 core\n#define LIGHTING 0\n") + kSliceFragment).c_str());
+  lit_slice_program_ = make_program("lit slice", kSliceVertex, (std::string("#version 330 core\n#define LIGHTING 1\n") + kSliceFragment).c_str());
   composite_program_ = make_program("composite", kQuadVertex, kCompositeFragment);
   line_program_ = make_program("line", kLineVertex, kLineFragment);
   slice_vao_ = make_vertex_array();
@@ -345,29 +350,29 @@ FrameStats VolumeRenderer::draw(const FrameParams& p, int view_x, int view_y, in
       glBindVertexArray(slice_vao_.get());
       glBindBuffer(GL_ARRAY_BUFFER, slice_vbo_.get());
       glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.triangles.size() * sizeof(Eigen::Vector3f)), g.triangles.data(), GL_STREAM_DRAW);
-      glUseProgram(slice_program_.get());
+      const GlProgram& program = p.lighting ? lit_slice_program_ : slice_program_;
+      glUseProgram(program.get());
       const Eigen::Matrix4f clip_from_voxel = (clip_from_world_d * world_from_voxel_.matrix()).cast<float>();
-      glUniformMatrix4fv(uniform(slice_program_, "clip_from_voxel"), 1, GL_FALSE, clip_from_voxel.data());
-      glUniform3f(uniform(slice_program_, "inv_size"), 1.0f / static_cast<float>(size_.x), 1.0f / static_cast<float>(size_.y),
+      glUniformMatrix4fv(uniform(program, "clip_from_voxel"), 1, GL_FALSE, clip_from_voxel.data());
+      glUniform3f(uniform(program, "inv_size"), 1.0f / static_cast<float>(size_.x), 1.0f / static_cast<float>(size_.y),
                   1.0f / static_cast<float>(size_.z));
-      glUniform3i(uniform(slice_program_, "size"), static_cast<GLint>(size_.x), static_cast<GLint>(size_.y), static_cast<GLint>(size_.z));
+      glUniform3i(uniform(program, "size"), static_cast<GLint>(size_.x), static_cast<GLint>(size_.y), static_cast<GLint>(size_.z));
       // Texture value t in [0, 1] spans range_; the table spans the classification's [lo, hi]; sample texel centres.
       const double lo = tf_.lo_value, hi = tf_.hi_value, n = kTfTableSize;
       const double a = (range_.max - range_.min) / (hi - lo), b = (range_.min - lo) / (hi - lo);
       const double ta = a * (n - 1) / n, tb = b * (n - 1) / n + 0.5 / n;
-      glUniform2f(uniform(slice_program_, "tf_map"), static_cast<float>(ta), static_cast<float>(tb));
-      glUniform1i(uniform(slice_program_, "show_segments"), p.show_segments && !label_bounds_.empty() ? 1 : 0);
-      glUniform1f(uniform(slice_program_, "segment_step"), static_cast<float>(step_ratio));
-      glUniform1f(uniform(slice_program_, "segment_opacity"), p.segment_opacity);
+      glUniform2f(uniform(program, "tf_map"), static_cast<float>(ta), static_cast<float>(tb));
+      glUniform1i(uniform(program, "show_segments"), p.show_segments && !label_bounds_.empty() ? 1 : 0);
+      glUniform1f(uniform(program, "segment_step"), static_cast<float>(step_ratio));
+      glUniform1f(uniform(program, "segment_opacity"), p.segment_opacity);
       // A light fixed to the camera, above and left of the eye (camera x right, y down, z forward), so the
       // form reads as under a lamp over the viewer's shoulder and silhouettes do not all go dark.
       const Eigen::Matrix3d r = p.camera.world_from_camera.toRotationMatrix();
       const Eigen::Vector3d light = (r * Eigen::Vector3d(-0.35, -0.45, -1)).normalized();
       const Eigen::Vector3d to_eye = -view_direction(p.camera);
       const Eigen::Vector3f l = light.cast<float>(), h = (light + to_eye).normalized().cast<float>();
-      glUniform1i(uniform(slice_program_, "lighting"), p.lighting ? 1 : 0);
-      glUniform3f(uniform(slice_program_, "light_dir"), l.x(), l.y(), l.z());
-      glUniform3f(uniform(slice_program_, "half_dir"), h.x(), h.y(), h.z());
+      glUniform3f(uniform(program, "light_dir"), l.x(), l.y(), l.z());
+      glUniform3f(uniform(program, "half_dir"), h.x(), h.y(), h.z());
       glActiveTexture(GL_TEXTURE0);
       glBindTexture(GL_TEXTURE_3D, volume_tex_.get());
       glActiveTexture(GL_TEXTURE1);
@@ -377,10 +382,10 @@ FrameStats VolumeRenderer::draw(const FrameParams& p, int view_x, int view_y, in
       glActiveTexture(GL_TEXTURE3);
       glBindTexture(GL_TEXTURE_2D, segment_tex_.get());
       glActiveTexture(GL_TEXTURE0);
-      glUniform1i(uniform(slice_program_, "volume_tex"), 0);
-      glUniform1i(uniform(slice_program_, "tf_tex"), 1);
-      glUniform1i(uniform(slice_program_, "label_tex"), 2);
-      glUniform1i(uniform(slice_program_, "segment_tex"), 3);
+      glUniform1i(uniform(program, "volume_tex"), 0);
+      glUniform1i(uniform(program, "tf_tex"), 1);
+      glUniform1i(uniform(program, "label_tex"), 2);
+      glUniform1i(uniform(program, "segment_tex"), 3);
       glEnable(GL_BLEND);
       glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
       glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(g.triangles.size()));

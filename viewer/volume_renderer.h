@@ -75,7 +75,7 @@ class VolumeRenderer {
   void upload_tf_table(double step_ratio);
   void draw_lines(const FrameParams& params, const Eigen::Matrix4f& clip_from_world);
 
-  GlProgram slice_program_, composite_program_, line_program_;
+  GlProgram slice_program_, lit_slice_program_, composite_program_, line_program_;
   GlVertexArray slice_vao_, quad_vao_, line_vao_;
   GlBuffer slice_vbo_, line_vbo_;
   GlTexture volume_tex_, label_tex_, tf_tex_, segment_tex_;
