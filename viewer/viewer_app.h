@@ -205,6 +205,8 @@ class ViewerApp {
   std::string illus_status_, illus_error_;
   std::string pending_overwrite_;  // an export path that exists, waiting for the user's yes
   std::vector<std::filesystem::path> last_written_;
+
+  bool lighting_ = true;
 };
 
 }  // namespace siv::viewer

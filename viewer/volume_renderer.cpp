@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "core/error.h"
 #include "view_camera.h"
@@ -11,6 +12,10 @@ namespace siv::viewer {
 namespace {
 
 constexpr int kTfTableSize = 4096;
+// Empty-space cells of 2^3 bricks (16^3 voxels). On the sample CT under the bone preset they keep about
+// half the fragments of the one visible box (the brain inside the skull, the air beside the face) for a
+// few thousand more triangles per frame; 8^3-voxel cells cost more on the CPU than they save.
+constexpr int kCellBricks = 2;
 
 const char* kSliceVertex = R"(#version 330 core
 layout(location = 0) in vec3 voxel;
@@ -23,10 +28,15 @@ void main() {
 }
 )";
 
-// Premultiplied colour, composited back to front with (ONE, ONE_MINUS_SRC_ALPHA).
-const char* kSliceFragment = R"(#version 330 core
+// Premultiplied colour, composited back to front with (ONE, ONE_MINUS_SRC_ALPHA). The volume texel holds the
+// gradient (rgb, shading_texels' encoding: length = strength) and the value (a).
+// Compiled twice, with LIGHTING 1 and 0: llvmpipe runs both sides of a branch (masked), so a uniform switch
+// would make the unlit picture pay for the gradient fetch (measured: the unlit frame cost as much as the lit).
+const char* kSliceFragment = R"(
 in vec3 tc;
 uniform sampler3D volume_tex;
+uniform vec3 light_dir;   // world, unit, towards the light
+uniform vec3 half_dir;    // world, unit, Blinn's halfway vector between light_dir and the eye
 uniform sampler1D tf_tex;
 uniform usampler3D label_tex;
 uniform sampler2D segment_tex;
@@ -37,8 +47,8 @@ uniform float segment_step;
 uniform float segment_opacity;
 out vec4 colour;
 void main() {
-  float t = texture(volume_tex, tc).r;
-  vec4 c = texture(tf_tex, t * tf_map.x + tf_map.y);
+  vec4 v = texture(volume_tex, tc);
+  vec4 c = texture(tf_tex, v.a * tf_map.x + tf_map.y);
   if (show_segments) {
     uint id = texelFetch(label_tex, clamp(ivec3(tc * vec3(size)), ivec3(0), size - 1), 0).r;
     if (id != 0u) {
@@ -53,6 +63,20 @@ void main() {
     }
   }
   if (c.a < 0.0005) discard;
+#if LIGHTING
+  {
+    // Two-sided (the gradient points into the denser side, and the clipping plane shows inner faces), and
+    // faded out where the gradient is weak: there its direction is noise.
+    vec3 g = v.rgb * 2.0 - 1.0;
+    float m = length(g);
+    vec3 n = g / max(m, 1e-4);
+    float diffuse = abs(dot(n, light_dir));
+    float h = abs(dot(n, half_dir));
+    float h2 = h * h, h4 = h2 * h2, h8 = h4 * h4;
+    vec3 lit = c.rgb * (0.3 + 0.8 * diffuse) + 0.25 * h8 * h8;
+    c.rgb = min(mix(c.rgb, lit, smoothstep(0.03, 0.25, m)), vec3(1.0));
+  }
+#endif
   colour = vec4(c.rgb * c.a, c.a);
 }
 )";
@@ -122,7 +146,8 @@ void add_line(std::vector<LineVertex>& out, const Eigen::Vector3d& a, const Eige
 }  // namespace
 
 VolumeRenderer::VolumeRenderer() {
-  slice_program_ = make_program("slice", kSliceVertex, kSliceFragment);
+  slice_program_ = make_program("slice", kSliceVertex, (std::string("#version 330 core\n#define LIGHTING 0\n") + kSliceFragment).c_str());
+  lit_slice_program_ = make_program("lit slice", kSliceVertex, (std::string("#version 330 core\n#define LIGHTING 1\n") + kSliceFragment).c_str());
   composite_program_ = make_program("composite", kQuadVertex, kCompositeFragment);
   line_program_ = make_program("line", kLineVertex, kLineFragment);
   slice_vao_ = make_vertex_array();
@@ -162,31 +187,25 @@ void VolumeRenderer::set_volume(const Volume& volume, const ValueRange& range) {
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3d);
   if (size_.x > max3d || size_.y > max3d || size_.z > max3d)
     throw InputError(volume.source_path, "size", to_string(size_) + " exceeds the GL's 3D texture limit of " + std::to_string(max3d));
-  // Intensities normalised over the range into 16 bits.
-  std::vector<std::uint8_t> texels(static_cast<std::size_t>(size_.count()));
-  const double scale = range.max > range.min ? 255.0 / (range.max - range.min) : 0;
-  visit_voxels(volume, [&](const auto& a) {
-    const auto src = a.data();
-    for (std::size_t i = 0; i < texels.size(); ++i) {
-      const double v = static_cast<double>(src[i]);
-      texels[i] = std::isnan(v) ? 0 : static_cast<std::uint8_t>(std::clamp((v - range.min) * scale + 0.5, 0.0, 255.0));
-    }
-  });
+  // Values and gradients in one RGBA8 texel: one fetch per fragment shades it, and llvmpipe samples RGBA8 as
+  // fast as R8 (TOOLCHAIN.md 2).
+  const std::vector<std::uint8_t> texels = shading_texels(volume, range);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
   glPixelStorei(GL_UNPACK_IMAGE_HEIGHT, 0);
   glBindTexture(GL_TEXTURE_3D, volume_tex_.get());
-  glTexImage3D(GL_TEXTURE_3D, 0, GL_R8, static_cast<GLsizei>(size_.x), static_cast<GLsizei>(size_.y),
-               static_cast<GLsizei>(size_.z), 0, GL_RED, GL_UNSIGNED_BYTE, texels.data());
+  glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA8, static_cast<GLsizei>(size_.x), static_cast<GLsizei>(size_.y),
+               static_cast<GLsizei>(size_.z), 0, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
   set_texture_params(GL_TEXTURE_3D, GL_LINEAR);
   // Labels start empty.
-  std::vector<std::uint16_t> zero(texels.size(), 0);
+  std::vector<std::uint16_t> zero(static_cast<std::size_t>(size_.count()), 0);
   glBindTexture(GL_TEXTURE_3D, label_tex_.get());
   glTexImage3D(GL_TEXTURE_3D, 0, GL_R16UI, static_cast<GLsizei>(size_.x), static_cast<GLsizei>(size_.y),
                static_cast<GLsizei>(size_.z), 0, GL_RED_INTEGER, GL_UNSIGNED_SHORT, zero.data());
   set_texture_params(GL_TEXTURE_3D, GL_NEAREST);
   has_labels_texture_ = true;
   label_bounds_ = {};
+  cells_dirty_ = true;
   bricks_ = brick_ranges(volume);
   tf_step_ratio_ = -1;
   if (has_tf_) set_classification(tf_);
@@ -220,6 +239,7 @@ void VolumeRenderer::update_labels(const Array3<std::uint16_t>& labels, const Bo
             label_bounds_.lo = {std::min(label_bounds_.lo.x, x), std::min(label_bounds_.lo.y, y), std::min(label_bounds_.lo.z, z)};
             label_bounds_.hi = {std::max(label_bounds_.hi.x, x + 1), std::max(label_bounds_.hi.y, y + 1), std::max(label_bounds_.hi.z, z + 1)};
           }
+          cells_dirty_ = true;
         }
   check_gl("update_labels");
 }
@@ -245,7 +265,8 @@ void VolumeRenderer::set_classification(const TransferFunction& tf) {
   const auto table = tf_table(tf, kTfTableSize, 1.0);
   std::vector<float> alpha(table.size());
   for (std::size_t i = 0; i < table.size(); ++i) alpha[i] = table[i][3];
-  visible_ = visible_box(bricks_, size_, alpha, tf.lo_value, tf.hi_value);
+  alpha_table_ = std::move(alpha);
+  cells_dirty_ = true;
 }
 
 void VolumeRenderer::upload_tf_table(double step_ratio) {
@@ -304,37 +325,54 @@ FrameStats VolumeRenderer::draw(const FrameParams& p, int view_x, int view_y, in
   if (has_tf_ && size_.count() > 0) {
     const double step_ratio = p.slice_spacing_mm / reference_spacing_mm_;
     if (std::abs(step_ratio - tf_step_ratio_) > 1e-9) upload_tf_table(step_ratio);
-    VoxelBox box{Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d(size_.x - 0.5, size_.y - 0.5, size_.z - 0.5)};
+    const VoxelBox whole{Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d(size_.x - 0.5, size_.y - 0.5, size_.z - 0.5)};
+    const bool keep_labels = p.show_segments && !label_bounds_.empty();
+    SliceGeometry g;
     if (p.skip_empty_space) {
-      VoxelBox keep = visible_;
-      if (p.show_segments && !label_bounds_.empty()) {
-        const Eigen::Vector3d llo(label_bounds_.lo.x - 0.5, label_bounds_.lo.y - 0.5, label_bounds_.lo.z - 0.5);
-        const Eigen::Vector3d lhi(label_bounds_.hi.x - 0.5, label_bounds_.hi.y - 0.5, label_bounds_.hi.z - 0.5);
-        keep = keep.empty() ? VoxelBox{llo, lhi} : VoxelBox{keep.lo.cwiseMin(llo), keep.hi.cwiseMax(lhi)};
+      if (cells_dirty_ || keep_labels != cells_keep_labels_) {
+        VoxelBox labelled;
+        if (keep_labels)
+          labelled = {Eigen::Vector3d(label_bounds_.lo.x - 0.5, label_bounds_.lo.y - 0.5, label_bounds_.lo.z - 0.5),
+                      Eigen::Vector3d(label_bounds_.hi.x - 0.5, label_bounds_.hi.y - 0.5, label_bounds_.hi.z - 0.5)};
+        // One texture step of margin: the 8-bit value the shader classifies may exceed the brick's maximum.
+        visible_cells_ = visible_cells(bricks_, size_, alpha_table_, tf_.lo_value, tf_.hi_value, kCellBricks, labelled,
+                                       (range_.max - range_.min) / 255);
+        cells_dirty_ = false;
+        cells_keep_labels_ = keep_labels;
       }
-      box = keep;
+      g = view_aligned_slices(world_from_voxel_, visible_cells_, p.camera, p.slice_spacing_mm, p.clip);
+    } else {
+      g = view_aligned_slices(world_from_voxel_, whole, p.camera, p.slice_spacing_mm, p.clip);
     }
-    const SliceGeometry g = view_aligned_slices(world_from_voxel_, box, p.camera, p.slice_spacing_mm, p.clip);
     stats.slices = g.slice_count;
     stats.triangles = g.triangles.size() / 3;
     if (!g.triangles.empty()) {
       glBindVertexArray(slice_vao_.get());
       glBindBuffer(GL_ARRAY_BUFFER, slice_vbo_.get());
       glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.triangles.size() * sizeof(Eigen::Vector3f)), g.triangles.data(), GL_STREAM_DRAW);
-      glUseProgram(slice_program_.get());
+      const GlProgram& program = p.lighting ? lit_slice_program_ : slice_program_;
+      glUseProgram(program.get());
       const Eigen::Matrix4f clip_from_voxel = (clip_from_world_d * world_from_voxel_.matrix()).cast<float>();
-      glUniformMatrix4fv(uniform(slice_program_, "clip_from_voxel"), 1, GL_FALSE, clip_from_voxel.data());
-      glUniform3f(uniform(slice_program_, "inv_size"), 1.0f / static_cast<float>(size_.x), 1.0f / static_cast<float>(size_.y),
+      glUniformMatrix4fv(uniform(program, "clip_from_voxel"), 1, GL_FALSE, clip_from_voxel.data());
+      glUniform3f(uniform(program, "inv_size"), 1.0f / static_cast<float>(size_.x), 1.0f / static_cast<float>(size_.y),
                   1.0f / static_cast<float>(size_.z));
-      glUniform3i(uniform(slice_program_, "size"), static_cast<GLint>(size_.x), static_cast<GLint>(size_.y), static_cast<GLint>(size_.z));
+      glUniform3i(uniform(program, "size"), static_cast<GLint>(size_.x), static_cast<GLint>(size_.y), static_cast<GLint>(size_.z));
       // Texture value t in [0, 1] spans range_; the table spans the classification's [lo, hi]; sample texel centres.
       const double lo = tf_.lo_value, hi = tf_.hi_value, n = kTfTableSize;
       const double a = (range_.max - range_.min) / (hi - lo), b = (range_.min - lo) / (hi - lo);
       const double ta = a * (n - 1) / n, tb = b * (n - 1) / n + 0.5 / n;
-      glUniform2f(uniform(slice_program_, "tf_map"), static_cast<float>(ta), static_cast<float>(tb));
-      glUniform1i(uniform(slice_program_, "show_segments"), p.show_segments && !label_bounds_.empty() ? 1 : 0);
-      glUniform1f(uniform(slice_program_, "segment_step"), static_cast<float>(step_ratio));
-      glUniform1f(uniform(slice_program_, "segment_opacity"), p.segment_opacity);
+      glUniform2f(uniform(program, "tf_map"), static_cast<float>(ta), static_cast<float>(tb));
+      glUniform1i(uniform(program, "show_segments"), p.show_segments && !label_bounds_.empty() ? 1 : 0);
+      glUniform1f(uniform(program, "segment_step"), static_cast<float>(step_ratio));
+      glUniform1f(uniform(program, "segment_opacity"), p.segment_opacity);
+      // A light fixed to the camera, above and left of the eye (camera x right, y down, z forward), so the
+      // form reads as under a lamp over the viewer's shoulder and silhouettes do not all go dark.
+      const Eigen::Matrix3d r = p.camera.world_from_camera.toRotationMatrix();
+      const Eigen::Vector3d light = (r * Eigen::Vector3d(-0.35, -0.45, -1)).normalized();
+      const Eigen::Vector3d to_eye = -view_direction(p.camera);
+      const Eigen::Vector3f l = light.cast<float>(), h = (light + to_eye).normalized().cast<float>();
+      glUniform3f(uniform(program, "light_dir"), l.x(), l.y(), l.z());
+      glUniform3f(uniform(program, "half_dir"), h.x(), h.y(), h.z());
       glActiveTexture(GL_TEXTURE0);
       glBindTexture(GL_TEXTURE_3D, volume_tex_.get());
       glActiveTexture(GL_TEXTURE1);
@@ -344,10 +382,10 @@ FrameStats VolumeRenderer::draw(const FrameParams& p, int view_x, int view_y, in
       glActiveTexture(GL_TEXTURE3);
       glBindTexture(GL_TEXTURE_2D, segment_tex_.get());
       glActiveTexture(GL_TEXTURE0);
-      glUniform1i(uniform(slice_program_, "volume_tex"), 0);
-      glUniform1i(uniform(slice_program_, "tf_tex"), 1);
-      glUniform1i(uniform(slice_program_, "label_tex"), 2);
-      glUniform1i(uniform(slice_program_, "segment_tex"), 3);
+      glUniform1i(uniform(program, "volume_tex"), 0);
+      glUniform1i(uniform(program, "tf_tex"), 1);
+      glUniform1i(uniform(program, "label_tex"), 2);
+      glUniform1i(uniform(program, "segment_tex"), 3);
       glEnable(GL_BLEND);
       glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
       glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(g.triangles.size()));
