@@ -37,6 +37,9 @@ done
 
 # The viewer's illustration mode (under Xvfb): the matrix and parameters beside the preview, and the gallery.
 if [ -x build/viewer/siv-viewer ]; then
+  # ImageMagick's convert (Debian's, before any other convert on the PATH).
+  im=$(command -v /usr/bin/convert || command -v convert || true)
+  "$im" -version 2>/dev/null | grep -q ImageMagick || { echo "make_figures: needs imagemagick (apt-get install imagemagick)" >&2; exit 1; }
   cat >"$work/viewer.txt" <<SCRIPT
 load share/sample/cranium.nrrd
 size 1400 900
@@ -59,8 +62,31 @@ gallery 9
 screenshot-window $work/viewer-gallery.png
 SCRIPT
   xvfb-run -a -s "-screen 0 1600x1200x24" build/viewer/siv-viewer --script "$work/viewer.txt" >/dev/null
-  for shot in viewer-illustrate viewer-gallery; do
-    convert "$work/$shot.png" -resize 70% -strip "share/doc/$shot.png"  # imagemagick; the panels stay readable
+  # Segment mode: viewer/README.md's walk-through (clicks at 800 x 800), then the window with its panels.
+  cat >"$work/segment.txt" <<SCRIPT
+load share/sample/cranium.nrrd
+size 800 800
+view anterior
+clip on
+clip-normal 1 0 0
+clip-offset 0
+rotate y 35
+click 420 300
+range 250 1500
+grow-new skull
+rotate y -70
+click 440 620
+range 1200 3100
+grow
+label 1
+rotate y 45
+size 1400 900
+ui on
+screenshot-window $work/viewer-segment.png
+SCRIPT
+  xvfb-run -a -s "-screen 0 1600x1200x24" build/viewer/siv-viewer --script "$work/segment.txt" >/dev/null
+  for shot in viewer-segment viewer-illustrate viewer-gallery; do
+    "$im" "$work/$shot.png" -resize 70% -strip "share/doc/$shot.png"  # the panels stay readable
     echo "wrote share/doc/$shot.png"
   done
 fi

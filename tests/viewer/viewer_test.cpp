@@ -232,3 +232,61 @@ TEST_CASE("Lighting shades the ball brighter towards the light, and lighting off
   CHECK(bad.status == 2);
   CHECK(bad.err.find("expected on or off") != std::string::npos);
 }
+
+TEST_CASE("The walk-through on the sample CT: cut open, grow the skull, add the teeth, label, save, render", "[viewer][gl][session]") {
+  // The issue's newcomer, scripted: a sagittal plane hides the patient's left half (the side +x points to),
+  // the skull is grown from its inner vault on the cut side, truncated by the plane, the teeth (denser than
+  // the bone window) are added from the outside, the segment labelled, and the session rendered.
+  const auto dir = scratch("walk_through");
+  const auto seg_path = dir / "head.seg.nrrd", session = dir / "head.session.json";
+  const Run r = viewer(dir, "load " + std::string(SIV_SAMPLE_CT) +
+                                "\nsize 800 800\nview anterior\nclip on\nclip-normal 1 0 0\nclip-offset 0\nrotate y 35\n"
+                                "click 420 300\nrange 250 1500\ngrow-new skull\nrotate y -70\nclick 440 620\nrange 1200 3100\ngrow\n"
+                                "label 3\nsave-seg " + seg_path.string() + "\nsave-session " + session.string() + "\n");
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  std::vector<std::pair<long long, long long>> grows;  // (voxels grown, voxels changed) per grow
+  const std::regex grow_line(R"(, (\d+) voxels in [-0-9.]+\.\.[-0-9.]+, (\d+) changed)");
+  for (auto it = std::sregex_iterator(r.out.begin(), r.out.end(), grow_line); it != std::sregex_iterator(); ++it)
+    grows.emplace_back(std::stoll((*it)[1]), std::stoll((*it)[2]));
+  REQUIRE(grows.size() == 2);
+  CHECK(grows[0].first > 100000);       // half a skull
+  CHECK(grows[0].second == grows[0].first);
+  CHECK(grows[1].second > 100);         // the teeth were not in the bone window's segment
+  CHECK(grows[1].second < grows[1].first);  // and the grow met the skull
+
+  const Segmentation seg = read_seg_nrrd(seg_path);
+  REQUIRE(seg.segments.size() == 1);
+  CHECK(seg.segments[0].name == "skull");
+  CHECK(seg.segments[0].interest_label == 3);
+  CHECK(segment_voxel_counts(seg).at(seg.segments[0].id) == grows[0].first + grows[1].second);
+  // Nothing of the first grow lies on the hidden side: the plane (through the volume's centre) truncated it.
+  const Eigen::Affine3d w = world_from_voxel(seg);
+  const Eigen::Vector3d centre = w * (0.5 * Eigen::Vector3d(static_cast<double>(seg.labels.size().x - 1),
+                                                            static_cast<double>(seg.labels.size().y - 1),
+                                                            static_cast<double>(seg.labels.size().z - 1)));
+  long long beyond = 0, near_side = 0;
+  for (std::int64_t k = 0; k < seg.labels.size().z; ++k)
+    for (std::int64_t j = 0; j < seg.labels.size().y; ++j)
+      for (std::int64_t i = 0; i < seg.labels.size().x; ++i)
+        if (seg.labels(i, j, k)) {
+          const double x = (w * Eigen::Vector3d(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k))).x();
+          beyond += x > centre.x() + 1;
+          near_side += x < centre.x() - 20;
+        }
+  INFO(beyond << " voxels beyond the plane, " << near_side << " well inside the kept half");
+  CHECK(beyond == 0);
+  CHECK(near_side > 50000);
+
+  const Run render = run(std::string(SIV_BINARY) + " render --session " + quoted(session) + " -o " + quoted(dir / "head.png"), dir);
+  INFO(render.out << render.err);
+  REQUIRE(render.status == 0);
+  std::smatch m;
+  const std::string said = render.out + render.err;
+  REQUIRE(std::regex_search(said, m, std::regex(R"((\d+) of (\d+) pixels hit)")));
+  CHECK(std::stod(m[1]) > 0.1 * std::stod(m[2]));
+  const auto png = test::read_png(dir / "head.png");
+  long long ink = 0;
+  for (const std::uint8_t v : png.v) ink += v < 128;
+  CHECK(ink > 1000);
+}
