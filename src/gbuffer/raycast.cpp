@@ -26,6 +26,8 @@ constexpr double kPeakSearchVoxels = 2;  // after a hit, look this far on for th
 constexpr float kLimiterGain = 3;  // F = min(E, clamp(gain N)): a cut lies at N = 1/6, ~0.58 voxel out; gain 2
                                    // clipped E on the dome's top treads (0.51 mm off, against 0.18 with 3)
 constexpr float kRampWidthFactor = 3;  // w = factor |median in - median out|: E unclamped across the crossing cells
+constexpr double kShapeSliceRatio = 1.25;  // slices this much coarser than the finest axis are shape-interpolated
+constexpr double kShapeWidthSlices = 4;    // ... for treads up to this many slice spacings wide (surfaces > 14 deg off the slices)
 
 // Integer voxel box [lo, hi] (inclusive).
 struct VoxelBox {
@@ -94,6 +96,91 @@ std::vector<float> gaussian_kernel(double sigma) {
   for (int i = -r; i <= r; ++i) sum += k[static_cast<std::size_t>(i + r)] = static_cast<float>(std::exp(-0.5 * i * i / (sigma * sigma)));
   for (float& v : k) v = static_cast<float>(v / sum);
   return k;
+}
+
+// Shape-based interpolation across coarse slices (Raya and Udupa 1990). Trilinear interpolation between two
+// slices whose contours lie apart in the slice plane puts the 0.5 crossing halfway between the slices over
+// the whole gap: flat treads, one per slice, which the light shows as bands. Here each slice of `f` along
+// `axis` becomes a clamped signed distance to its own 0.5 contour, 0.5 + d / (2 width) inside and
+// 0.5 - d / (2 width) outside (d in mm, in the slice plane, to the contour's sub-voxel crossings on the grid
+// edges). The contour on each slice stays where it was; between slices the interpolated crossing now moves
+// linearly from one slice's contour to the next: a ruled surface where there were treads no wider than `width`.
+void shape_interpolate_slices(Array3<float>& f, int axis, const Eigen::Vector3d& spacing, double width_mm) {
+  const Size3 n = f.size();
+  const int ua = axis == 0 ? 1 : 0, va = axis == 2 ? 1 : 2;  // the slice plane's axes
+  const std::int64_t dims[3] = {n.x, n.y, n.z};
+  const int nu = static_cast<int>(dims[ua]), nv = static_cast<int>(dims[va]);
+  const double su = spacing[ua], sv = spacing[va];
+  const std::size_t count = static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv);
+  std::vector<float> slice(count);
+  std::vector<float> cu(count), cv(count), d2(count);  // nearest contour point (slice px) and its squared mm distance
+  const float inf = std::numeric_limits<float>::infinity();
+  const auto at = [&](int u, int v, std::int64_t w) -> float& {
+    std::int64_t c[3];
+    c[ua] = u;
+    c[va] = v;
+    c[axis] = w;
+    return f(c[0], c[1], c[2]);
+  };
+  for (std::int64_t w = 0; w < dims[axis]; ++w) {
+    for (int v = 0; v < nv; ++v)
+      for (int u = 0; u < nu; ++u) slice[static_cast<std::size_t>(v * nu + u)] = at(u, v, w);
+    std::fill(d2.begin(), d2.end(), inf);
+    const auto offer = [&](std::size_t i, int u, int v, float pu, float pv) {
+      const double du = (pu - static_cast<float>(u)) * su, dv = (pv - static_cast<float>(v)) * sv;
+      const auto d = static_cast<float>(du * du + dv * dv);
+      if (d < d2[i]) d2[i] = d, cu[i] = pu, cv[i] = pv;
+    };
+    // Seeds: the crossings on edges whose ends lie on either side of 0.5, offered to both ends.
+    bool any = false;
+    for (int v = 0; v < nv; ++v)
+      for (int u = 0; u < nu; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v * nu + u);
+        const float a = slice[i];
+        for (int e = 0; e < 2; ++e) {
+          const int u1 = u + (e == 0), v1 = v + (e == 1);
+          if (u1 >= nu || v1 >= nv) continue;
+          const std::size_t j = static_cast<std::size_t>(v1 * nu + u1);
+          const float b = slice[j];
+          if ((a >= 0.5f) == (b >= 0.5f)) continue;
+          any = true;
+          const float t = std::clamp((0.5f - a) / (b - a), 0.0f, 1.0f);
+          const float pu = static_cast<float>(u) + t * static_cast<float>(u1 - u), pv = static_cast<float>(v) + t * static_cast<float>(v1 - v);
+          offer(i, u, v, pu, pv);
+          offer(j, u1, v1, pu, pv);
+        }
+      }
+    if (!any) {  // all inside or all outside
+      for (int v = 0; v < nv; ++v)
+        for (int u = 0; u < nu; ++u) at(u, v, w) = slice[static_cast<std::size_t>(v * nu + u)] >= 0.5f ? 1.0f : 0.0f;
+      continue;
+    }
+    // Two raster passes hand each pixel its neighbours' nearest points (vector propagation, 8 neighbours).
+    for (int pass = 0; pass < 2; ++pass) {
+      const int step = pass == 0 ? 1 : -1;
+      const int nbu[4] = {-1, 0, 1, -1}, nbv[4] = {-1, -1, -1, 0};
+      for (int vi = 0; vi < nv; ++vi) {
+        const int v = pass == 0 ? vi : nv - 1 - vi;
+        for (int ui = 0; ui < nu; ++ui) {
+          const int u = pass == 0 ? ui : nu - 1 - ui;
+          const std::size_t i = static_cast<std::size_t>(v * nu + u);
+          for (int k = 0; k < 4; ++k) {
+            const int u2 = u + step * nbu[k], v2 = v + step * nbv[k];
+            if (u2 < 0 || v2 < 0 || u2 >= nu || v2 >= nv) continue;
+            const std::size_t j = static_cast<std::size_t>(v2 * nu + u2);
+            if (d2[j] < inf) offer(i, u, v, cu[j], cv[j]);
+          }
+        }
+      }
+    }
+    const auto inv = static_cast<float>(0.5 / width_mm);
+    for (int v = 0; v < nv; ++v)
+      for (int u = 0; u < nu; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v * nu + u);
+        const float d = std::min(std::sqrt(d2[i]) * inv, 0.5f);
+        at(u, v, w) = slice[i] >= 0.5f ? 0.5f + d : 0.5f - d;
+      }
+  }
 }
 
 // The drawn mask on a sub-grid: mask(i, j, k) for volume voxel lo + (i, j, k), 1 for drawn voxels, smoothed.
@@ -205,6 +292,7 @@ MaskGrid build_mask(const Volume& volume, const Segmentation& seg, const std::ve
     if (kernel.size() > 1)
       for (int axis = 0; axis < 3; ++axis) blur_axis(g.for_normals, axis, kernel);
   }
+  float occupied_above = kEmpty;  // bricks hold a voxel above this (see below)
   // Isosurface mode: each voxel's owner, itself if drawn, else a drawn segment within a few face steps.
   std::vector<IsoParams> iso;
   Array3<std::uint16_t> owner;
@@ -258,6 +346,16 @@ MaskGrid build_mask(const Volume& volume, const Segmentation& seg, const std::ve
           const float e = std::clamp(0.5f + p.sign * (v(x, y, z) - p.t) * p.inv_w, 0.0f, 1.0f);
           f = std::min(e, std::clamp(kLimiterGain * f, 0.0f, 1.0f));
         }
+    // Coarse slices, on request: F shape-interpolated between the slices (see shape_interpolate_slices).
+    const Eigen::Vector3d sp = volume.spacing_mm;
+    int slice_axis = 0;
+    sp.maxCoeff(&slice_axis);
+    if (params.shape_slices && sp[slice_axis] >= kShapeSliceRatio * sp.minCoeff()) {
+      shape_interpolate_slices(g.mask, slice_axis, sp, kShapeWidthSlices * sp[slice_axis]);
+      // The field now falls off over kShapeWidthSlices slices: bricks only within a slice spacing of the
+      // surface (plus the voxel of reach below) can hold a crossing or a near miss's coverage that matters.
+      occupied_above = 0.5f - 0.5f / static_cast<float>(kShapeWidthSlices);
+    }
     // Normals: the gradient of F itself (its level set is the surface: the mask's normals keep the slices'
     // terraces, 22 deg off on the partial-volume sphere against 5 from F), smoothed on to normal_sigma in all.
     const double extra = params.normal_sigma_voxels > params.mask_sigma_voxels
@@ -271,14 +369,14 @@ MaskGrid build_mask(const Volume& volume, const Segmentation& seg, const std::ve
     }
   }
 
-  // Bricks that hold any mask above kEmpty, or whose neighbour voxel one step outside does (trilinear
+  // Bricks that hold any mask above occupied_above, or whose neighbour voxel one step outside does (trilinear
   // interpolation inside a brick reads one voxel beyond it).
   g.bricks = (g.size.array() + kBrick - 1) / kBrick;
   g.occupied.assign(static_cast<std::size_t>(g.bricks.prod()), 0);
   for (int z = 0; z < g.size.z(); ++z)
     for (int y = 0; y < g.size.y(); ++y)
       for (int x = 0; x < g.size.x(); ++x) {
-        if (g.mask(x, y, z) <= kEmpty) continue;
+        if (g.mask(x, y, z) <= occupied_above) continue;
         for (int dz = -1; dz <= 1; ++dz)
           for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {

@@ -50,6 +50,9 @@ struct RaycastParams {
   double normal_sigma_voxels = 1.2;            // smoothing of the mask whose gradient gives normals, voxels; 0..4
                                                // (wider than the surface's: terraces of coarse slices vanish)
   double step_voxels = 0.5;                    // march step, in voxels of the finest axis; (0, 1]
+  bool shape_slices = false;                   // isosurface mode on grids whose slices are >= 1.25 times
+                                               // coarser than the finest axis: shape-based interpolation
+                                               // between them (raycast.cpp), for edges sharper than the slices
   GradientMethod gradient = GradientMethod::Regression;
   NormalSource normals = NormalSource::Mask;
   bool skip_empty_space = true;                // false: march every ray through the whole box (the benchmark's baseline)

@@ -65,6 +65,7 @@ GBuffers cast_gbuffers(const Volume& volume, const Segmentation& segmentation, c
   rp.step_voxels = style.gbuffer.step_voxels;
   rp.gradient = style.gbuffer.gradient;
   rp.normals = style.gbuffer.normals;
+  rp.shape_slices = style.gbuffer.shape_slices;
   rp.progress = [&](double f) { report("ray casting", f); };
   rp.cancel = cancel;
   if (drawn.empty()) return make_empty_gbuffers(camera.width_px, camera.height_px);

@@ -97,7 +97,8 @@ PageStyle read_page(const Reader& r, const json& v) {
 GBufferStyle read_gbuffer(const Reader& r, const json& v) {
   r.expect_object(v, "gbuffer");
   r.only_keys(v, "gbuffer",
-              {"size_px", "surface", "mask_sigma_voxels", "normal_sigma_voxels", "step_voxels", "gradient", "normals"});
+              {"size_px", "surface", "mask_sigma_voxels", "normal_sigma_voxels", "step_voxels", "gradient", "normals",
+               "slice_interpolation"});
   GBufferStyle g;
   if (const json* s = Reader::optional(v, "size_px"))
     g.size_px = static_cast<int>(r.integer(*s, "gbuffer.size_px", 16, 16384));
@@ -111,6 +112,12 @@ GBufferStyle read_gbuffer(const Reader& r, const json& v) {
                                         {"regression", "central_difference"});
   if (const json* s = Reader::optional(v, "normals"))
     g.normals = r.name<NormalSource>(*s, "gbuffer.normals", normal_source_from_name, {"mask", "volume"});
+  if (const json* s = Reader::optional(v, "slice_interpolation"))
+    g.shape_slices = r.name<bool>(*s, "gbuffer.slice_interpolation", [](std::string_view n) -> std::optional<bool> {
+      if (n == "shape") return true;
+      if (n == "linear") return false;
+      return std::nullopt;
+    }, {"shape", "linear"});
   // The ranges are the ray caster's own.
   RaycastParams check;
   check.mask_sigma_voxels = g.mask_sigma_voxels;
@@ -579,7 +586,8 @@ nlohmann::json style_to_json(const Style& s) {
                   {"normal_sigma_voxels", s.gbuffer.normal_sigma_voxels},
                   {"step_voxels", s.gbuffer.step_voxels},
                   {"gradient", std::string(gradient_method_name(s.gbuffer.gradient))},
-                  {"normals", std::string(normal_source_name(s.gbuffer.normals))}};
+                  {"normals", std::string(normal_source_name(s.gbuffer.normals))},
+                  {"slice_interpolation", s.gbuffer.shape_slices ? "shape" : "linear"}};
   j["light"] = {{"theta_deg", s.light.theta_deg},       {"phi_deg", s.light.phi_deg},
                 {"ambient", s.light.ambient},           {"diffuse", s.light.diffuse},
                 {"specular", s.light.specular},         {"specular_exponent", s.light.specular_exponent},

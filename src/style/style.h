@@ -41,6 +41,7 @@ struct GBufferStyle {
   double step_voxels = 0.5;        // RaycastParams::step_voxels
   GradientMethod gradient = GradientMethod::Regression;
   NormalSource normals = NormalSource::Mask;
+  bool shape_slices = false;  // "slice_interpolation": "shape" (RaycastParams::shape_slices) or "linear"
   friend bool operator==(const GBufferStyle&, const GBufferStyle&) = default;
 };
 

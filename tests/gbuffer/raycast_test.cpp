@@ -450,3 +450,45 @@ TEST_CASE("The isosurface does not depend on the thread count or on empty-space 
     CHECK(a.label == o->label);
   }
 }
+
+TEST_CASE("Shape interpolation between coarse slices removes the treads of an under-sampled edge", "[raycast]") {
+  // An edge much sharper than the 2 mm slices (a ramp of 0.3 voxel steps: 0.6 mm along z): between two slices
+  // the trilinear field's crossing stays halfway over the whole gap, a flat tread per slice; shape-based
+  // interpolation moves it from one slice's contour to the next instead.
+  // A sphere of 14 slices' radius (a skull's is some 50 of the sample CT's).
+  const Sphere sphere{{0.3, -0.2, 0.1}, 28};
+  PhantomParams params = partial_volume_params(0.3);
+  params.size = {80, 80, 32};
+  const auto [volume, seg] = segmented(sphere, params);
+  for (ViewPreset view : {ViewPreset::Anterior, ViewPreset::Left}) {
+    const Camera cam = sphere_camera(sphere, view, 280, 64);
+    RaycastParams linear, shape;
+    shape.shape_slices = true;
+    const SphereErrors el = compare_with_sphere(raycast(volume, seg, cam, linear), cam, sphere);
+    const SphereErrors es = compare_with_sphere(raycast(volume, seg, cam, shape), cam, sphere);
+    INFO("view " << view_name(view) << "\n  linear: " << describe(el) << "\n  shape:  " << describe(es));
+    CHECK(es.hits > 14000);
+    CHECK(es.label_mismatches == 0);
+    // Measured (shape against linear), anterior: surface max 0.27 / 0.61 mm, mean 0.064 / 0.113, normal max
+    // 3.8 / 11.8 deg, mean 1.03 / 1.50, roughness 0.42 / 0.56 mm; left alike. On a sphere of 5.5 slices'
+    // radius (11 mm) the ruled surfaces' kinks cost the normals instead (mean 4.0 against 2.7 deg) and the
+    // poles lose up to half a slice: hence an option, not the default.
+    CHECK(es.surface_max < 0.6 * el.surface_max);
+    CHECK(es.surface_mean < 0.7 * el.surface_mean);
+    CHECK(es.normal_max_deg < 0.5 * el.normal_max_deg);
+    CHECK(es.normal_mean_deg < 0.8 * el.normal_mean_deg);
+    CHECK(es.roughness < 0.9 * el.roughness);
+  }
+  // Isotropic grids are left alone: the flag changes nothing there.
+  PhantomParams iso;
+  iso.size = {40, 40, 40};
+  iso.edge_width_voxels = 1;
+  const auto [v2, s2] = segmented(Sphere{{0.2, 0.1, -0.3}, 12}, iso);
+  const Camera cam = sphere_camera(Sphere{{0.2, 0.1, -0.3}, 12}, ViewPreset::Anterior, 96, 30);
+  RaycastParams on, off;
+  on.shape_slices = true;
+  off.shape_slices = false;
+  const GBuffers a = raycast(v2, s2, cam, on), b = raycast(v2, s2, cam, off);
+  for (int y = 0; y < cam.height_px; ++y)
+    for (int x = 0; x < cam.width_px; ++x) REQUIRE(a.depth_mm(x, y) == b.depth_mm(x, y));
+}

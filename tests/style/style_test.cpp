@@ -117,6 +117,7 @@ Style random_style(Pcg32& rng) {
   s.gbuffer.step_voxels = rng.uniform(0.01, 1);
   s.gbuffer.gradient = rng.uniform() < 0.5 ? GradientMethod::Regression : GradientMethod::CentralDifference;
   s.gbuffer.normals = rng.uniform() < 0.5 ? NormalSource::Mask : NormalSource::Volume;
+  s.gbuffer.shape_slices = rng.uniform() < 0.5;
   s.light.theta_deg = rng.uniform(0, 180);
   s.light.phi_deg = rng.uniform(-360, 360);
   s.light.ambient = rng.uniform(0, 1);
@@ -195,7 +196,7 @@ TEST_CASE("A style written to JSON reads back equal", "[style]") {
          {"format", "version", "page", "background", "gbuffer", "light", "shading", "labels"})
       CHECK(j.contains(key));
     CHECK(j["page"].size() == 4);
-    CHECK(j["gbuffer"].size() == 7);
+    CHECK(j["gbuffer"].size() == 8);
     CHECK(j["light"].size() == 8);
     CHECK(j["labels"]["default"].contains("draw"));
     CHECK(j["labels"]["default"].contains("shading"));
@@ -351,6 +352,9 @@ TEST_CASE("Enum names are checked and mapped", "[style]") {
   check_names(with("gbuffer.surface", "smooth"), "gbuffer.surface");
   check_names(with("gbuffer.gradient", "sobel"), "gbuffer.gradient");
   check_names(with("gbuffer.normals", "Mask"), "gbuffer.normals");
+  check_names(with("gbuffer.slice_interpolation", "cubic"), "gbuffer.slice_interpolation");
+  CHECK(parse_style(with("gbuffer.slice_interpolation", "shape")).gbuffer.shape_slices);
+  CHECK_FALSE(parse_style(with("gbuffer.slice_interpolation", "linear")).gbuffer.shape_slices);
   CHECK(what_of(with("gbuffer.gradient", "sobel")).find("\"regression\", \"central_difference\"") !=
         std::string::npos);
   CHECK(what_of(with("background", "grey")).find("\"white\", \"black\"") != std::string::npos);
@@ -583,7 +587,8 @@ TEST_CASE("The default preset parses and has the documented look", "[style]") {
   CHECK(s.page.raster_dpi == 300);
   CHECK(s.gbuffer.size_px == 2048);
   CHECK(s.gbuffer.surface == SurfaceMode::Isosurface);
-  CHECK(s.gbuffer.normals == NormalSource::Volume);
+  CHECK(s.gbuffer.normals == NormalSource::Mask);
+  CHECK(s.gbuffer.shape_slices);  // the sample CT's 1.5 mm slices leave no treads in the shading
   // Light from the upper left, in front: the illustrator's convention (the thesis's raking default (90, 0)
   // leaves half of a skull in flat shadow).
   CHECK(s.light.theta_deg == 60);
