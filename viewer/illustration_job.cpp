@@ -164,9 +164,10 @@ std::vector<PanelImage> panel_images(const Illustration& ill, int final_px, cons
   const GBuffers& g = ill.gbuffers;
   // A picture of the run before, when its stage was not remade (and it has this run's size).
   const auto reuse = [&](const std::string& title, bool remade) -> const PanelImage* {
-    if (!previous || !run || remade || run->cast) return nullptr;
-    for (const PanelImage& p : *previous)
-      if (p.title == title && p.image.width == g.width() && p.image.height == g.height()) return &p;
+    // The panel at the same place (labels and techniques come in a fixed order; two layers may share a title).
+    if (!previous || !run || remade || run->cast || out.size() >= previous->size()) return nullptr;
+    const PanelImage& p = (*previous)[out.size()];
+    if (p.title == title && p.image.width == g.width() && p.image.height == g.height()) return &p;
     return nullptr;
   };
   const auto add = [&](const std::string& title, bool remade, const auto& make) {
@@ -236,6 +237,13 @@ std::uint64_t IllustrationWorker::submit(LiveRequest request) {
 
 void IllustrationWorker::cancel() {
   std::lock_guard lock(mutex_);
+  for (const auto& [id, q] : queue_) {  // each dropped job says so, as the running one will
+    LiveResult r;
+    r.kind = q.kind;
+    r.id = id;
+    r.cancelled = true;
+    results_.push_back(std::move(r));
+  }
   queue_.clear();
   if (running_) cancel_ = true;
   idle_.notify_all();
@@ -311,13 +319,17 @@ LiveResult IllustrationWorker::run(const LiveRequest& q) {
       r.style = q.style;
       r.style.gbuffer.size_px = q.preview_px;
       r.camera = illustration_camera(q.view, r.style, q.preview_px, q.frame_segments ? &seg : nullptr);
+      // The panels of the last preview are reusable only if this run follows it in the cache: a cancelled or
+      // failed run (or a gallery) in between may have remade stages those panels do not show.
+      std::vector<PanelImage> previous = std::move(last_panels_);
+      last_panels_.clear();
       const Illustration& ill = preview_cache_.update(volume_, seg, q.segmentation_version, r.camera, r.style, report, &cancel_);
       r.stats = preview_cache_.last_run();
       r.pipeline_seconds = seconds_since(t0);
       r.drawing = ill.drawing;
       report("pictures", 0);
-      if (ill.drawing.polarity != last_polarity_) last_panels_.clear();
-      r.panels = panel_images(ill, q.preview_px, seg, r.style, &r.legend, &last_panels_, &r.stats);
+      if (ill.drawing.polarity != last_polarity_) previous.clear();
+      r.panels = panel_images(ill, q.preview_px, seg, r.style, &r.legend, &previous, &r.stats);
       last_panels_ = r.panels;
       last_polarity_ = ill.drawing.polarity;
       break;
@@ -344,6 +356,7 @@ LiveResult IllustrationWorker::run(const LiveRequest& q) {
       r.style.gbuffer.size_px = q.preview_px;
       r.camera = illustration_camera(q.view, r.style, q.preview_px, q.frame_segments ? &seg : nullptr);
       // One ray cast (the preview's, usually cached already) for every variation.
+      last_panels_.clear();  // the cache may move on here: the next preview remakes its panels
       const GBuffers gbuffers = preview_cache_.update(volume_, seg, q.segmentation_version, r.camera, r.style, report, &cancel_).gbuffers;
       const std::vector<StyleVariant> variants = style_variants(r.style, seg.label_count);
       std::vector<Drawing> drawings;

@@ -159,6 +159,9 @@ void ViewerApp::poll_illustration() {
   if (illustrate_mode_ && preview_wanted_) request_preview();
   if (!worker_) return;
   for (LiveResult& r : worker_->take_results()) {
+    if (r.kind == LiveRequest::Kind::Export) pending_exports_.erase(r.id);
+    // A preview superseded by a newer one says nothing, not even its error (the style has moved on).
+    if (r.kind == LiveRequest::Kind::Preview && r.id != preview_id_) continue;
     if (r.cancelled) {
       illus_status_ = std::string(kind_name(r.kind)) + " cancelled";
       continue;
@@ -177,7 +180,7 @@ void ViewerApp::poll_illustration() {
       report("gallery: " + std::to_string(gallery_.size()) + " variations in " + std::to_string(static_cast<int>(r.seconds * 1000)) + " ms; click one to adopt it");
       continue;
     }
-    if (r.kind == LiveRequest::Kind::Preview && r.id != preview_id_) continue;  // a newer one is on its way
+    illus_error_.clear();  // the newest picture came out
     panel_textures_.clear();
     for (const PanelImage& p : r.panels) panel_textures_.push_back(upload(p.image));
     if (panel_selected_ >= r.panels.size()) panel_selected_ = 0;
@@ -216,12 +219,20 @@ void ViewerApp::export_illustration(const std::filesystem::path& path, bool forc
   ensure_style();
   if (!render::format_from_path(path)) throw InputError(path, "", "unknown output format (use .png, .pdf, .svg, .ps or .eps)");
   std::error_code ec;
-  if (!force && std::filesystem::exists(path, ec)) throw InputError(path, "", "already exists (the viewer asks before overwriting; scripts say \"export PATH force\")");
+  if (!force && (std::filesystem::exists(path, ec) || export_pending(path)))
+    throw InputError(path, "", "already exists or is being exported (the viewer asks before overwriting; scripts say \"export PATH force\")");
   LiveRequest r = live_request(LiveRequest::Kind::Export);
   r.outputs = {path};
-  worker_->submit(std::move(r));
+  const std::uint64_t id = worker_->submit(std::move(r));
+  pending_exports_[id] = {path};
   preview_wanted_ = false;  // the view shows the exported drawing until the next change
   illus_status_ = "exporting " + path.string() + " at " + std::to_string(style_.gbuffer.size_px) + " px ...";
+}
+
+bool ViewerApp::export_pending(const std::filesystem::path& path) const {
+  for (const auto& [id, paths] : pending_exports_)
+    if (std::find(paths.begin(), paths.end(), path) != paths.end()) return true;
+  return false;
 }
 
 void ViewerApp::save_style(const std::filesystem::path& path, bool force) {
@@ -377,8 +388,11 @@ bool ViewerApp::json_editor(const std::string& path, const json& value, int dept
     bool b = value.get<bool>();
     if (ImGui::Checkbox(key.c_str(), &b)) apply(b);
   } else if (value.is_number_integer() || value.is_number_unsigned()) {
-    int i = value.get<int>();
-    if (ImGui::DragInt(key.c_str(), &i, std::max(1.0f, std::abs(static_cast<float>(i)) * 0.01f))) apply(i);
+    // 64-bit: seeds go up to 2^53 - 1, and an int would wrap them (and write the wrapped value back).
+    std::int64_t i = value.is_number_unsigned() ? static_cast<std::int64_t>(std::min<std::uint64_t>(value.get<std::uint64_t>(), INT64_MAX))
+                                                : value.get<std::int64_t>();
+    const float speed = std::max(1.0f, std::abs(static_cast<float>(i)) * 0.01f);
+    if (ImGui::DragScalar(key.c_str(), ImGuiDataType_S64, &i, speed)) apply(i);
   } else if (value.is_number()) {
     double d = value.get<double>();
     const float speed = static_cast<float>(std::max(std::abs(d) * 0.005, 0.001));
@@ -558,7 +572,7 @@ void ViewerApp::illustration_output() {
   ImGui::SameLine();
   if (ImGui::Button("Export")) {
     std::error_code ec;
-    if (std::filesystem::exists(export_field_, ec)) pending_overwrite_ = export_field_;
+    if (std::filesystem::exists(export_field_, ec) || export_pending(export_field_)) pending_overwrite_ = export_field_;
     else guarded_call([&] { export_illustration(export_field_, false); });
   }
   ImGui::TextDisabled(".pdf .svg .ps .eps .png, at the style's %d px", style_.gbuffer.size_px);

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -204,6 +205,8 @@ class ViewerApp {
   bool show_gallery_ = false;
   std::string illus_status_, illus_error_;
   std::string pending_overwrite_;  // an export path that exists, waiting for the user's yes
+  std::map<std::uint64_t, std::vector<std::filesystem::path>> pending_exports_;  // queued or running, by job id
+  bool export_pending(const std::filesystem::path& path) const;  // counts as existing: no silent overwrite
   std::vector<std::filesystem::path> last_written_;
 
   bool lighting_ = true;

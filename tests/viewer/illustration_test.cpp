@@ -145,13 +145,42 @@ TEST_CASE("The worker runs previews in the background, keeps only the latest wai
   big.kind = viewer::LiveRequest::Kind::Export;
   big.style.gbuffer.size_px = 4096;
   big.outputs = {dir / "big.png"};
-  worker.submit(big);
+  // Every job cancel() stops or drops says so: the export and the preview queued behind it.
+  const std::uint64_t big_id = worker.submit(big);
+  const std::uint64_t behind_id = worker.submit(q);
   worker.cancel();
   worker.wait_idle();
   const auto cancelled = worker.take_results();
-  CHECK(cancelled.size() <= 1);
-  if (!cancelled.empty()) CHECK(cancelled[0].cancelled);
+  REQUIRE(cancelled.size() == 2);
+  for (const auto& r : cancelled) {
+    CHECK(r.cancelled);
+    CHECK((r.id == big_id || r.id == behind_id));
+  }
   CHECK_FALSE(std::filesystem::exists(dir / "big.png"));
+  // A gallery of a changed style runs through the preview's cache; the next preview must not show the panels
+  // of the one before the gallery for the stages the gallery remade (the light, here).
+  viewer::LiveRequest lit = q;
+  lit.style.light.theta_deg = 40;
+  viewer::LiveRequest gallery = lit;
+  gallery.kind = viewer::LiveRequest::Kind::Gallery;
+  gallery.gallery_count = 2;
+  worker.submit(gallery);
+  worker.wait_idle();
+  worker.take_results();
+  worker.submit(lit);
+  worker.wait_idle();
+  const auto after = worker.take_results();
+  REQUIRE(after.size() == 1);
+  viewer::IllustrationWorker fresh(volume);
+  fresh.submit(lit);
+  fresh.wait_idle();
+  const auto truth = fresh.take_results();
+  REQUIRE(truth.size() == 1);
+  REQUIRE(after[0].panels.size() == truth[0].panels.size());
+  for (std::size_t i = 0; i < truth[0].panels.size(); ++i) {
+    INFO("panel " << truth[0].panels[i].title);
+    CHECK(after[0].panels[i].image.rgba == truth[0].panels[i].image.rgba);
+  }
   // A bad parameter comes back as an error naming the key, not a crash.
   viewer::LiveRequest bad = q;
   bad.style.default_label->outline->width_pt = -1;
