@@ -46,7 +46,8 @@ class IllustrationCache {
                              const StageProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
   const CacheRunStats& last_run() const { return stats_; }
-  // The illustration of the last complete run (empty before one).
+  // The illustration the last run left: complete after an update() that returned, partial (the stages done
+  // before it stopped) after one that threw Cancelled or an error; empty before any.
   const Illustration& current() const { return result_; }
   // Moves the current illustration out and forgets everything (for one-shot runs).
   Illustration take();
