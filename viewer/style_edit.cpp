@@ -117,7 +117,14 @@ Style set_technique(const Style& style, int label, Technique t, bool on) {
   json& entry = j["labels"][std::to_string(label)];
   if (entry.is_null()) entry = json::object();
   if (on) {
-    const json current = technique_json(style, label, t);
+    // Its own parameters if it has them, else those labels.default gives (what it showed before it was
+    // switched off, when it inherited), else the technique's defaults.
+    json current = technique_json(style, label, t);
+    if (current.is_null() && style.default_label && has(*style.default_label, t)) {
+      Style s;
+      s.labels[1] = *style.default_label;
+      current = style_to_json(s)["labels"]["1"][technique_key(t)];
+    }
     entry[technique_key(t)] = current.is_null() ? fresh_technique_json(t) : current;
     entry["draw"] = true;
   } else {
