@@ -96,6 +96,7 @@ std::shared_ptr<const Segmentation> ViewerApp::segmentation_snapshot() {
 }
 
 void ViewerApp::set_style(const Style& style, const std::string& source) {
+  if (source != style_source_) switched_off_.clear();  // another style: what it remembered belonged to the last
   style_ = style;
   has_style_ = true;
   style_source_ = source;
@@ -229,6 +230,16 @@ void ViewerApp::export_illustration(const std::filesystem::path& path, bool forc
   illus_status_ = "exporting " + path.string() + " at " + std::to_string(style_.gbuffer.size_px) + " px ...";
 }
 
+void ViewerApp::switch_technique(int label, Technique t, bool on) {
+  // A label's own parameters are kept while the technique is off, so switching it on again gives them back.
+  const std::pair<int, int> key{label, static_cast<int>(t)};
+  if (!on && technique_on(style_, label, t) && !technique_inherited(style_, label, t)) switched_off_[key] = technique_json(style_, label, t);
+  const auto it = switched_off_.find(key);
+  const Style s = set_technique(style_, label, t, on, on && it != switched_off_.end() ? &it->second : nullptr);
+  if (on) switched_off_.erase(key);
+  set_style(s, style_source_);
+}
+
 bool ViewerApp::export_pending(const std::filesystem::path& path) const {
   for (const auto& [id, paths] : pending_exports_)
     if (std::find(paths.begin(), paths.end(), path) != paths.end()) return true;
@@ -346,7 +357,7 @@ void ViewerApp::illustration_matrix() {
         const Technique t = kTechniques[i];
         bool on = technique_on(style_, row.label, t);
         ImGui::PushID(static_cast<int>(i));
-        if (ImGui::Checkbox("##on", &on)) guarded_call([&] { set_style(set_technique(style_, row.label, t, on), style_source_); });
+        if (ImGui::Checkbox("##on", &on)) guarded_call([&] { switch_technique(row.label, t, on); });
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s for label %d%s", technique_title(t), row.label,
                                                       technique_inherited(style_, row.label, t) ? " (from labels.default)" : "");
         if (on && ImGui::IsItemClicked(1)) {
@@ -686,7 +697,7 @@ bool ViewerApp::run_illustration_command(const ScriptCommand& c) {
     const auto t = technique_from_key(arg(1));
     if (!t) throw InputError("", "", "unknown technique \"" + arg(1) + "\" (shading, outline, copperplate, hatching, stipple)");
     ensure_style();
-    set_style(set_technique(style_, static_cast<int>(script_number(c, 0)), *t, script_on(c, 2)), style_source_);
+    switch_technique(static_cast<int>(script_number(c, 0)), *t, script_on(c, 2));
   } else if (n == "set") {
     ensure_style();
     set_style(set_style_value(style_, arg(0), parse_value_word(arg(1))), style_source_);

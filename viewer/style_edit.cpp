@@ -111,7 +111,7 @@ json technique_json(const Style& style, int label, Technique t) {
   return style_to_json(s)["labels"]["1"][technique_key(t)];
 }
 
-Style set_technique(const Style& style, int label, Technique t, bool on) {
+Style set_technique(const Style& style, int label, Technique t, bool on, const json* remembered) {
   check_label(label);
   json j = style_to_json(style);
   json& entry = j["labels"][std::to_string(label)];
@@ -120,6 +120,7 @@ Style set_technique(const Style& style, int label, Technique t, bool on) {
     // Its own parameters if it has them, else those labels.default gives (what it showed before it was
     // switched off, when it inherited), else the technique's defaults.
     json current = technique_json(style, label, t);
+    if (current.is_null() && remembered && remembered->is_object()) current = *remembered;
     if (current.is_null() && style.default_label && has(*style.default_label, t)) {
       Style s;
       s.labels[1] = *style.default_label;

@@ -31,9 +31,10 @@ bool technique_on(const Style& style, int label, Technique t);
 bool technique_inherited(const Style& style, int label, Technique t);
 
 // The style with the technique switched on or off for label N, in the label's own entry (created if
-// missing; its other techniques keep inheriting). Switched on, it takes the parameters it had (the
-// default's when inherited), else the technique's defaults. The label's "draw" is set to true when on.
-Style set_technique(const Style& style, int label, Technique t, bool on);
+// missing; its other techniques keep inheriting). Switched on, it takes `remembered` (the technique's object
+// as technique_json gave it before it was switched off) when given, else labels.default's parameters, else
+// the technique's defaults. The label's "draw" is set to true when on.
+Style set_technique(const Style& style, int label, Technique t, bool on, const nlohmann::json* remembered = nullptr);
 
 // The effective parameters of label N's technique as JSON (the style file's object), or null when off.
 nlohmann::json technique_json(const Style& style, int label, Technique t);

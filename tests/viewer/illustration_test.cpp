@@ -67,6 +67,13 @@ TEST_CASE("Style edits go through the strict reader and keep other labels as the
   const Style on = viewer::set_technique(off, 1, viewer::Technique::Copperplate, true);
   CHECK(on.label_style(1).copperplate == s.label_style(1).copperplate);
   CHECK_FALSE(viewer::technique_inherited(on, 1, viewer::Technique::Copperplate));
+  // A label's own parameters, switched off and on again with what technique_json gave before: back as they were.
+  const Style own = viewer::set_style_value(s, "labels.1.copperplate.spacing_mm", 1.7);
+  const nlohmann::json remembered = viewer::technique_json(own, 1, viewer::Technique::Copperplate);
+  const Style own_off = viewer::set_technique(own, 1, viewer::Technique::Copperplate, false);
+  CHECK(viewer::set_technique(own_off, 1, viewer::Technique::Copperplate, true, &remembered).label_style(1).copperplate->spacing_mm == 1.7);
+  CHECK(viewer::set_technique(own_off, 1, viewer::Technique::Copperplate, true).label_style(1).copperplate->spacing_mm ==
+        s.label_style(1).copperplate->spacing_mm);  // without it: labels.default's
   // Stippling was never on: it comes with its defaults.
   const Style dots = viewer::set_technique(s, 2, viewer::Technique::Stipple, true);
   CHECK(dots.label_style(2).stipple == StippleParams{});
