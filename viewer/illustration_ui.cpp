@@ -78,6 +78,7 @@ void push_tint(const ImVec4& c) {
 
 void ViewerApp::stop_worker() {
   worker_.reset();
+  pending_exports_.clear();  // the worker is gone, and its queue with it
   snapshot_.reset();
   snapshot_version_ = ~std::uint64_t{0};
   shown_.reset();
@@ -225,7 +226,7 @@ void ViewerApp::export_illustration(const std::filesystem::path& path, bool forc
   LiveRequest r = live_request(LiveRequest::Kind::Export);
   r.outputs = {path};
   const std::uint64_t id = worker_->submit(std::move(r));
-  pending_exports_[id] = {path};
+  pending_exports_[id] = path;
   preview_wanted_ = false;  // the view shows the exported drawing until the next change
   illus_status_ = "exporting " + path.string() + " at " + std::to_string(style_.gbuffer.size_px) + " px ...";
 }
@@ -241,9 +242,7 @@ void ViewerApp::switch_technique(int label, Technique t, bool on) {
 }
 
 bool ViewerApp::export_pending(const std::filesystem::path& path) const {
-  for (const auto& [id, paths] : pending_exports_)
-    if (std::find(paths.begin(), paths.end(), path) != paths.end()) return true;
-  return false;
+  return std::any_of(pending_exports_.begin(), pending_exports_.end(), [&](const auto& e) { return e.second == path; });
 }
 
 void ViewerApp::save_style(const std::filesystem::path& path, bool force) {

@@ -34,9 +34,15 @@ bool inherits(const LabelStyle& ls, Technique t) {
   return false;
 }
 
+// A label's technique object as the style file writes it (null when the label has none).
+json technique_object(const LabelStyle& ls, Technique t) {
+  Style s;
+  s.labels[1] = ls;
+  return style_to_json(s)["labels"]["1"][technique_key(t)];
+}
+
 // The technique's default parameters as the style file writes them.
 json fresh_technique_json(Technique t) {
-  Style s;
   LabelStyle ls;
   switch (t) {
     case Technique::Shading: ls.shading = ShadingLabelParams{}; break;
@@ -45,8 +51,7 @@ json fresh_technique_json(Technique t) {
     case Technique::Hatching: ls.hatching = HatchingParams{}; break;
     case Technique::Stipple: ls.stipple = StippleParams{}; break;
   }
-  s.labels[1] = ls;
-  return style_to_json(s)["labels"]["1"][technique_key(t)];
+  return technique_object(ls, t);
 }
 
 void check_label(int label) {
@@ -106,9 +111,7 @@ json technique_json(const Style& style, int label, Technique t) {
   check_label(label);
   const LabelStyle ls = style.label_style(label);
   if (!has(ls, t)) return nullptr;
-  Style s;
-  s.labels[1] = ls;
-  return style_to_json(s)["labels"]["1"][technique_key(t)];
+  return technique_object(ls, t);
 }
 
 Style set_technique(const Style& style, int label, Technique t, bool on, const json* remembered) {
@@ -121,11 +124,7 @@ Style set_technique(const Style& style, int label, Technique t, bool on, const j
     // switched off, when it inherited), else the technique's defaults.
     json current = technique_json(style, label, t);
     if (current.is_null() && remembered && remembered->is_object()) current = *remembered;
-    if (current.is_null() && style.default_label && has(*style.default_label, t)) {
-      Style s;
-      s.labels[1] = *style.default_label;
-      current = style_to_json(s)["labels"]["1"][technique_key(t)];
-    }
+    if (current.is_null() && style.default_label && has(*style.default_label, t)) current = technique_object(*style.default_label, t);
     entry[technique_key(t)] = current.is_null() ? fresh_technique_json(t) : current;
     entry["draw"] = true;
   } else {

@@ -205,7 +205,7 @@ class ViewerApp {
   bool show_gallery_ = false;
   std::string illus_status_, illus_error_;
   std::string pending_overwrite_;  // an export path that exists, waiting for the user's yes
-  std::map<std::uint64_t, std::vector<std::filesystem::path>> pending_exports_;  // queued or running, by job id
+  std::map<std::uint64_t, std::filesystem::path> pending_exports_;  // queued or running, by job id
   bool export_pending(const std::filesystem::path& path) const;  // counts as existing: no silent overwrite
   void switch_technique(int label, Technique t, bool on);  // a tick in the matrix (remembers what it switches off)
   std::map<std::pair<int, int>, nlohmann::json> switched_off_;  // (label, technique): its own parameters, while off
