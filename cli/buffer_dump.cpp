@@ -7,7 +7,9 @@
 #include <set>
 
 #include "cli_files.h"
+#include "core/error.h"
 #include "io/file_io.h"
+#include "io/output_transaction.h"
 #include "render/png_encode.h"
 
 namespace siv::cli {
@@ -129,7 +131,15 @@ std::array<std::uint8_t, 3> label_colour(int label) {
   return kPalette[static_cast<std::size_t>(std::max(label - 1, 0) % 7)];
 }
 
-std::vector<std::filesystem::path> dump_buffers(const Illustration& ill, const std::filesystem::path& dir, bool force) {
+void check_dump_folder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+    throw InputError(dir, "--dump-buffers", "is a file; name a folder for the intermediate images");
+  // The folder's files are declared when they are staged; here only whether they could be created.
+  check_can_create(dir / "depth.png", "--dump-buffers");
+}
+
+void dump_buffers(const Illustration& ill, const std::filesystem::path& dir) {
   std::vector<std::pair<std::string, std::vector<std::byte>>> files;
   files.emplace_back("depth.png", depth_png(ill.gbuffers));
   files.emplace_back("normal.png", normal_png(ill.gbuffers, ill.camera));
@@ -151,14 +161,7 @@ std::vector<std::filesystem::path> dump_buffers(const Illustration& ill, const s
     files.emplace_back("edges_combined.png", grey_png(draw_chains(combined, w, h), true));
   }
 
-  for (const auto& [name, bytes] : files) refuse_overwrite(dir / name, force);
-  std::filesystem::create_directories(dir);
-  std::vector<std::filesystem::path> written;
-  for (const auto& [name, bytes] : files) {
-    write_file_atomic(dir / name, bytes);
-    written.push_back(dir / name);
-  }
-  return written;
+  for (const auto& [name, bytes] : files) write_file_atomic(dir / name, bytes);
 }
 
 }  // namespace siv::cli

@@ -11,10 +11,12 @@
 
 namespace siv::cli {
 
-// Writes the images into `dir` (made if missing) and returns the paths written. Refuses (InputError) to
-// overwrite an existing file unless `force`; checks every name before writing any.
-std::vector<std::filesystem::path> dump_buffers(const Illustration& illustration, const std::filesystem::path& dir,
-                                                bool force);
+// Before any work: throws InputError naming --dump-buffers if `dir` is a file or could not be created.
+void check_dump_folder(const std::filesystem::path& dir);
+
+// Writes the images into `dir` (made if missing) through the current output transaction, which refuses
+// existing files unless it may replace them.
+void dump_buffers(const Illustration& illustration, const std::filesystem::path& dir);
 
 // The display colour of interest label `label` in the label map (a fixed palette of distinct colours).
 std::array<std::uint8_t, 3> label_colour(int label);

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 
 #include "core/error.h"
 #include "io/itksnap_labels.h"
@@ -15,9 +16,8 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-void refuse_overwrite(const std::filesystem::path& p, bool force) {
-  std::error_code ec;
-  if (!force && std::filesystem::exists(p, ec)) throw InputError(p, "", "already exists; pass --force to overwrite it");
+void print_written(const std::vector<std::filesystem::path>& paths) {
+  for (const auto& p : paths) std::cout << "wrote " << p.string() << "\n";
 }
 
 std::vector<std::filesystem::path> preset_dirs() { return preset_search_dirs(); }

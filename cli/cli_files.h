@@ -1,7 +1,8 @@
-// File helpers the subcommands share: refusing to overwrite, reading a segmentation by its extension, and
-// finding the style presets.
+// File helpers the subcommands share: reporting written files, reading a segmentation by its extension, and
+// finding the style presets. Outputs are declared and published through io/output_transaction.h.
 #pragma once
 
+#include "io/output_transaction.h"  // OutputTransaction, used with these
 #include "io/segmentation_file.h"  // read_segmentation_file, used with these
 
 #include <filesystem>
@@ -14,8 +15,8 @@ namespace siv::cli {
 
 bool ends_with(const std::string& s, const std::string& suffix);
 
-// Throws InputError naming `p` if it exists and `force` is false.
-void refuse_overwrite(const std::filesystem::path& p, bool force);
+// Prints "wrote P" for each path a transaction published.
+void print_written(const std::vector<std::filesystem::path>& paths);
 
 
 // Where presets are looked up, in order: $SIV_PRESETS (if set), the installed share folder beside the

@@ -2,7 +2,9 @@
 #include <iostream>
 
 #include "commands.h"
+#include "cli_files.h"
 #include "core/error.h"
+#include "io/output_transaction.h"
 #include "io/text_fields.h"
 #include "volume_options.h"
 
@@ -30,9 +32,8 @@ NrrdEncoding parse_encoding(const std::string& text) {
 
 int run_convert(const ConvertArgs& args) {
   const std::filesystem::path out(args.output);
-  std::error_code ec;
-  if (std::filesystem::exists(out, ec) && !args.force)
-    throw InputError(out, "", "already exists; pass --force to overwrite it");
+  OutputTransaction tx(args.force);
+  if (detect_volume_format(out) != VolumeFormat::SliceSequence) tx.add_output(out, "OUTPUT");
   if (detect_volume_format(out) == VolumeFormat::SliceSequence && !args.force) {
     std::vector<std::filesystem::path> existing;
     try {
@@ -44,8 +45,6 @@ int run_convert(const ConvertArgs& args) {
       throw InputError(out, "", std::to_string(existing.size()) + " slices of this name exist already (" +
                                     existing.front().filename().string() + ", ...); pass --force to overwrite them");
   }
-  if (std::filesystem::equivalent(args.input, out, ec))
-    throw InputError(out, "", "is the input file; write to another file");
   VolumeWriteParams wp;
   wp.nrrd.encoding = parse_encoding(args.encoding);
   wp.nrrd.gzip_level = args.gzip_level;
@@ -54,8 +53,14 @@ int run_convert(const ConvertArgs& args) {
   if (!detect_volume_format(out) || *detect_volume_format(out) == VolumeFormat::Raw)
     throw InputError(out, "format", "cannot tell the output format from the name (.nrrd .nhdr .nii .nii.gz .hdr .mha .mhd, or slice_%03d.png)");
   const Volume v = read_volume(args.input, make_read_params(args.in));
-  write_volume(v, out, wp);
-  std::cout << "wrote " << out.string() << " (" << to_string(v.size()) << ", " << long_name(v.type()) << ")\n";
+ write_volume(v, out, wp);
+  const auto written = tx.commit();
+  if (written.size() > 8)
+    std::cout << "wrote " << written.size() << " files: " << written.front().string() << " .. "
+              << written.back().string() << "\n";
+  else
+    print_written(written);
+  std::cout << "volume " << out.string() << " (" << to_string(v.size()) << ", " << long_name(v.type()) << ")\n";
   return 0;
 }
 

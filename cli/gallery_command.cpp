@@ -27,13 +27,14 @@ struct GalleryArgs {
 };
 
 int run_gallery(GalleryArgs a) {
-  check_outputs(a.outputs, a.force);
+  OutputTransaction tx(a.force);
+  check_outputs(tx, a.outputs);
   if (a.count < 2 || a.count > 64) throw InputError("", "--count", "must lie in 2..64");
   const auto style_path = [&](std::size_t k) {
     return std::filesystem::path(a.styles_dir) / ("gallery-" + std::to_string(k + 1) + ".json");
   };
   if (!a.styles_dir.empty())
-    for (int k = 0; k < a.count; ++k) refuse_overwrite(style_path(static_cast<std::size_t>(k)), a.force);
+    for (int k = 0; k < a.count; ++k) tx.add_output(style_path(static_cast<std::size_t>(k)), "--save-styles");
   if (a.inputs.size_px == 0) a.inputs.size_px = 512;  // previews: a quarter of the default's pixels
   const RenderInputs in = load_render_inputs(a.inputs);
 
@@ -67,12 +68,13 @@ int run_gallery(GalleryArgs a) {
   std::cout << variants.size() << " variations, the " << picks.size() << " most different shown\n";
   write_outputs(sheet, in.style, a.outputs);
   if (!a.styles_dir.empty()) {
-    std::filesystem::create_directories(a.styles_dir);
     for (std::size_t k = 0; k < picks.size(); ++k) {
       const std::string text = style_to_json(variants[picks[k]].style).dump(2) + "\n";
       write_file_atomic(style_path(k), std::as_bytes(std::span(text.data(), text.size())));
-      std::cout << "wrote " << style_path(k).string() << "\n";
     }
+  }
+  print_written(tx.commit());
+  if (!a.styles_dir.empty()) {
     std::cout << "adopt one with: siv render ... --style " << style_path(0).string() << "\n";
   }
   return 0;

@@ -43,8 +43,10 @@ Illustration run_pipeline(const Volume& volume, const Segmentation& seg, const C
 }
 
 int run_render(const RenderArgs& a) {
-  check_outputs(a.outputs, a.force);
-  if (!a.save_camera.empty()) refuse_overwrite(a.save_camera, a.force);
+  OutputTransaction tx(a.force);
+  check_outputs(tx, a.outputs);
+  if (!a.save_camera.empty()) tx.add_output(a.save_camera, "--save-camera");
+  if (!a.dump_dir.empty()) check_dump_folder(a.dump_dir);
   const RenderInputs in = load_render_inputs(a.inputs);
   const Volume& volume = in.volume;
   const Segmentation& seg = in.segmentation;
@@ -52,12 +54,9 @@ int run_render(const RenderArgs& a) {
   const Camera& camera = in.camera;
   const Illustration ill = run_pipeline(volume, seg, camera, style, a.quiet);
   write_outputs(ill.drawing, style, a.outputs);
-  if (!a.dump_dir.empty())
-    for (const auto& p : dump_buffers(ill, a.dump_dir, a.force)) std::cout << "wrote " << p.string() << "\n";
-  if (!a.save_camera.empty()) {
-    write_camera(camera, a.save_camera);
-    std::cout << "wrote " << a.save_camera << "\n";
-  }
+  if (!a.dump_dir.empty()) dump_buffers(ill, a.dump_dir);
+  if (!a.save_camera.empty()) write_camera(camera, a.save_camera);
+  print_written(tx.commit());
   return 0;
 }
 
@@ -94,9 +93,10 @@ int run_demo(const DemoArgs& a) {
   const std::filesystem::path seg_path = dir / "cranium.seg.nrrd", session_path = dir / "cranium.session.json";
   const std::vector<std::string> outputs = {(dir / "cranium.png").string(), (dir / "cranium.pdf").string(),
                                             (dir / "cranium.svg").string()};
-  check_outputs(outputs, a.force);
-  refuse_overwrite(seg_path, a.force);
-  refuse_overwrite(session_path, a.force);
+  OutputTransaction tx(a.force);
+  check_outputs(tx, outputs);
+  tx.add_output(seg_path, "DIR");
+  tx.add_output(session_path, "DIR");
 
   Style style = load_style("default");
   if (a.size_px) {
@@ -116,16 +116,14 @@ int run_demo(const DemoArgs& a) {
   const Camera camera = default_camera(volume, seg, style);
   const Illustration ill = run_pipeline(volume, seg, camera, style, a.quiet);
 
-  std::filesystem::create_directories(dir);
   write_seg_nrrd(seg, seg_path);
-  std::cout << "wrote " << seg_path.string() << "\n";
   write_outputs(ill.drawing, style, outputs);
   session.segmentation = std::filesystem::absolute(seg_path);
   session.camera = camera_to_json(camera);
   session.style = style_to_json(style);
   write_session(session, session_path);
-  std::cout << "wrote " << session_path.string() << "\n"
-            << "render it again with: siv render --session " << session_path.string() << " -o again.pdf\n";
+  print_written(tx.commit());
+  std::cout << "render it again with: siv render --session " << session_path.string() << " -o again.pdf\n";
   return 0;
 }
 

@@ -29,12 +29,12 @@ void add_input_options(CLI::App& cmd, InputArgs& a) {
 Style load_style(const std::string& name_or_path) { return read_style(resolve_style_path(name_or_path, preset_dirs())); }
 
 // The outputs' formats, refusing unknown extensions and (without --force) existing files before any work.
-void check_outputs(const std::vector<std::string>& outputs, bool force) {
+void check_outputs(OutputTransaction& tx, const std::vector<std::string>& outputs) {
   if (outputs.empty()) throw InputError("", "-o", "name at least one output (e.g. -o skull.pdf); .png .pdf .svg .ps .eps");
   for (const std::string& o : outputs) {
     if (!render::format_from_path(o))
       throw InputError(o, "-o", "unknown output format; SIV writes .png, .pdf, .svg, .ps and .eps");
-    refuse_overwrite(o, force);
+    tx.add_output(o, "-o");
   }
 }
 
@@ -43,7 +43,6 @@ void write_outputs(const Drawing& drawing, const Style& style, const std::vector
   options.png_dpi = style.page.raster_dpi;
   for (const std::string& o : outputs) {
     render::write_drawing(drawing, o, options);
-    std::cout << "wrote " << o << "\n";
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "camera/camera.h"
 #include "drawing/drawing.h"
+#include "io/output_transaction.h"
 #include "segment/segmentation.h"
 #include "style/style.h"
 #include "volume/volume.h"
@@ -38,9 +39,10 @@ RenderInputs load_render_inputs(const InputArgs& args);
 
 Style load_style(const std::string& name_or_path);  // a file, or a preset's name
 
-// The outputs' formats, refusing unknown extensions and (without force) existing files before any work.
-void check_outputs(const std::vector<std::string>& outputs, bool force);
-// Each output in its format (PNG at the style's raster dpi); prints "wrote ...".
+// Declares the -o outputs in `tx` before any work, refusing unknown extensions, inputs, duplicates and
+// (without --force) existing files.
+void check_outputs(OutputTransaction& tx, const std::vector<std::string>& outputs);
+// Each output in its format (PNG at the style's raster dpi), staged in the current transaction.
 void write_outputs(const Drawing& drawing, const Style& style, const std::vector<std::string>& outputs);
 
 }  // namespace siv::cli

@@ -158,9 +158,10 @@ int run_segment(CLI::App& cmd, const SegmentArgs& a) {
                                       ends_with(to_lower(a.output), ".nii.gz"));
   if (!seg_nrrd && !labelmap)
     throw InputError(out, "-o", "the output must be a .seg.nrrd, or a labelmap .nrrd/.nii/.nii.gz");
-  refuse_overwrite(out, a.force);
-  if (labelmap) refuse_overwrite(description_path(out), a.force);
-  if (!a.session_out.empty()) refuse_overwrite(a.session_out, a.force);
+  OutputTransaction tx(a.force);
+  tx.add_output(out, "-o");
+  if (labelmap) tx.add_output(description_path(out), "-o");
+  if (!a.session_out.empty()) tx.add_output(a.session_out, "--session");
 
   // The operations: the session's first, then the command line's.
   Session session;
@@ -196,12 +197,11 @@ int run_segment(CLI::App& cmd, const SegmentArgs& a) {
     std::cout << "segment " << s.id << " \"" << s.name << "\": interest label " << s.interest_label << ", "
               << (it == counts.end() ? 0 : it->second) << " voxels\n";
   }
-  std::cout << "wrote " << out.string() << (labelmap ? " and " + description_path(out).string() : "") << "\n";
   if (!a.session_out.empty()) {
     session.segmentation = std::filesystem::absolute(out);
     write_session(session, a.session_out);
-    std::cout << "wrote " << a.session_out << "\n";
   }
+  print_written(tx.commit());
   return 0;
 }
 

@@ -7,6 +7,7 @@ add_library(siv_core STATIC
   core/scalar_type.cpp
   io/compression.cpp
   io/file_io.cpp
+  io/output_transaction.cpp
   io/read_options.cpp
   io/text_fields.cpp
   io/json_reader.cpp

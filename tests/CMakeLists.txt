@@ -5,6 +5,7 @@ add_executable(siv_tests
   core/dependency_test.cpp
   io/compression_test.cpp
   io/file_io_test.cpp
+  io/output_transaction_test.cpp
   io/nrrd_test.cpp
   io/nrrd_bad_input_test.cpp
   io/nifti_test.cpp

@@ -6,11 +6,10 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <atomic>
 #include <memory>
 
 #include "core/error.h"
-#include "core/rng.h"
+#include "io/output_transaction.h"
 
 namespace siv {
 namespace {
@@ -29,6 +28,7 @@ UniqueFile open_for_reading(const std::filesystem::path& path) {
   if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder, not a file");
   UniqueFile f(std::fopen(path.c_str(), "rb"));
   if (!f) throw IoError(path, "cannot open for reading: " + errno_text());
+  note_input_file(path);
   return f;
 }
 
@@ -50,31 +50,6 @@ Buffer read_all(const std::filesystem::path& path) {
   return out;
 }
 
-std::filesystem::path temporary_beside(const std::filesystem::path& path) {
-  // Unique per process and call; the name starts with '.' so an interrupted write stays out of sight.
-  static std::atomic<std::uint64_t> counter = 0;
-  const std::uint64_t tag = mix64(static_cast<std::uint64_t>(::getpid()) * 1000003u + ++counter);
-  char suffix[32];
-  std::snprintf(suffix, sizeof suffix, ".tmp-%08llx", static_cast<unsigned long long>(tag & 0xffffffffu));
-  std::string name = ".";
-  name.append(path.filename().string()).append(suffix);
-  return path.parent_path() / name;
-}
-
-void write_temporary(const std::filesystem::path& tmp, const std::filesystem::path& target,
-                     std::span<const std::byte> bytes) {
-  UniqueFile f(std::fopen(tmp.c_str(), "wb"));
-  if (!f) throw IoError(target, "cannot create: " + errno_text());
-  const bool ok = (bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f.get()) == bytes.size()) &&
-                  std::fflush(f.get()) == 0;
-  const std::string why = ok ? "" : errno_text();
-  const bool closed = std::fclose(f.release()) == 0;
-  if (!ok || !closed) {
-    std::filesystem::remove(tmp);
-    throw IoError(target, "write failed: " + (ok ? errno_text() : why));
-  }
-}
-
 }  // namespace
 
 std::vector<std::byte> read_file(const std::filesystem::path& path) { return read_all<std::vector<std::byte>>(path); }
@@ -87,50 +62,15 @@ void write_file_atomic(const std::filesystem::path& path, std::span<const std::b
 }
 
 void write_files_atomic(std::span<const PendingFile> files) {
-  namespace fs = std::filesystem;
-  std::vector<fs::path> temps, backups(files.size());
-  std::size_t renamed = 0;
-  auto discard = [&] {
-    std::error_code ec;
-    // Undo the renames already done: restore what was there before, or remove what was new.
-    for (std::size_t i = 0; i < renamed; ++i) {
-      if (!backups[i].empty())
-        fs::rename(backups[i], files[i].path, ec);
-      else
-        fs::remove(files[i].path, ec);
-    }
-    for (std::size_t i = renamed; i < backups.size(); ++i)
-      if (!backups[i].empty()) fs::remove(backups[i], ec);
-    for (const auto& t : temps) fs::remove(t, ec);
-  };
-  try {
-    for (const PendingFile& f : files) {
-      std::error_code ec;
-      if (fs::is_directory(f.path, ec)) throw IoError(f.path, "is a folder; cannot write a file there");
-      temps.push_back(temporary_beside(f.path));
-      write_temporary(temps.back(), f.path, f.bytes);
-    }
-    // Keep a hard link to every file about to be replaced, so a failure part-way can restore it.
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      std::error_code ec;
-      if (!fs::exists(files[i].path, ec)) continue;
-      backups[i] = temporary_beside(files[i].path);
-      fs::create_hard_link(files[i].path, backups[i], ec);
-      if (ec) fs::copy_file(files[i].path, backups[i], ec);
-      if (ec) throw IoError(files[i].path, "cannot keep a backup while replacing it: " + ec.message());
-    }
-    for (; renamed < files.size(); ++renamed) {
-      std::error_code ec;
-      fs::rename(temps[renamed], files[renamed].path, ec);
-      if (ec) throw IoError(files[renamed].path, "cannot rename the finished file into place: " + ec.message());
-    }
-  } catch (...) {
-    discard();
-    throw;
+  // Inside a command's transaction the files wait for its commit; alone, they are published at once
+  // (replacing existing files: callers without a transaction have asked the user).
+  if (OutputTransaction* t = OutputTransaction::current()) {
+    t->stage(files);
+    return;
   }
-  std::error_code ec;
-  for (const auto& b : backups)
-    if (!b.empty()) fs::remove(b, ec);
+  OutputTransaction alone(true, false);
+  alone.stage(files);
+  alone.commit();
 }
 
 void append_text(std::vector<std::byte>& out, const std::string& text) {

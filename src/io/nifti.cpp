@@ -24,6 +24,7 @@
 #include "core/error.h"
 #include "io/compression.h"
 #include "io/file_io.h"
+#include "io/output_transaction.h"
 #include "io/text_fields.h"
 
 namespace siv {
@@ -437,6 +438,7 @@ UniqueGz open_stream(const std::filesystem::path& file) {
   if (!f)
     throw IoError(file, std::string("cannot open for reading: ") + std::strerror(errno ? errno : ENOMEM));
   gzbuffer(f.get(), 1 << 16);
+  note_input_file(file);
   return f;
 }
 
