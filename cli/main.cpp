@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "core/error.h"
+#include "core/warnings.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"siv " SIV_VERSION " — Scientific Illustrator for Volumes.\n"
@@ -20,6 +21,9 @@ int main(int argc, char** argv) {
   siv::cli::add_segment_command(app, action);
   siv::cli::add_render_command(app, action);
   siv::cli::add_gallery_command(app, action);
+  bool strict = false;
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    sub->add_flag("--strict", strict, "Refuse the input where SIV would otherwise warn and go on (voxels dropped, overlaps, defaults)");
 
   try {
     app.parse(argc, argv);
@@ -33,6 +37,11 @@ int main(int argc, char** argv) {
     std::cerr << "siv: " << e.what() << "\nRun 'siv --help' for usage.\n";
     return 2;
   }
+  // Warnings go to stderr; with --strict each one is a refusal (exit 2, nothing written).
+  siv::ScopedWarningSink warnings([&](const siv::Warning& w) {
+    if (strict) throw siv::InputError(w.file, w.field, w.message + " (refused: --strict)");
+    std::cerr << "siv: warning: " << siv::to_string(w) << "\n";
+  });
   try {
     return action ? action() : 2;
   } catch (const siv::Error& e) {

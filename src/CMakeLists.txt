@@ -3,6 +3,7 @@ add_library(siv_core STATIC
   core/array3.cpp
   core/byte_order.cpp
   core/error.cpp
+  core/warnings.cpp
   core/checks.cpp
   core/scalar_type.cpp
   io/compression.cpp
