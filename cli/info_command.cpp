@@ -31,14 +31,21 @@ int run_info(const InfoArgs& args) {
   std::cout << describe(v);
   const std::string unit = v.unit.empty() ? "" : " " + v.unit;
   std::cout << "range:     " << format_value(range.min) << " .. " << format_value(range.max) << unit;
-  if (range.nan_count) std::cout << " (" << range.nan_count << " NaN samples)";
+  if (range.nan_count || range.infinite_count) {
+    std::cout << " of the finite samples (";
+    if (range.nan_count) std::cout << range.nan_count << " NaN" << (range.infinite_count ? ", " : "");
+    if (range.infinite_count) std::cout << range.infinite_count << " infinite";
+    std::cout << " not counted)";
+  }
   std::cout << "\n";
   if (args.bins < 1 || args.bins > 1000) throw InputError("", "--bins", "must lie in 1..1000");
   const auto counts = histogram(v, range, args.bins);
   std::int64_t peak = 1;
   for (const auto c : counts) peak = std::max(peak, c);
   std::cout << "histogram: " << args.bins << " bins, bar length ~ log(count)\n";
-  const double width = (range.max - range.min) / args.bins;
+  // max - min of finite floats can overflow to inf: step by halves then.
+  const double width = std::isfinite(range.max - range.min) ? (range.max - range.min) / args.bins
+                                                              : (range.max / 2 - range.min / 2) / args.bins * 2;
   for (std::size_t b = 0; b < counts.size(); ++b) {
     const double lo = range.min + width * static_cast<double>(b);
     const int bar = counts[b] ? static_cast<int>(std::lround(40.0 * std::log1p(static_cast<double>(counts[b])) /

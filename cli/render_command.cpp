@@ -148,7 +148,8 @@ void add_render_command(CLI::App& app, Action& action) {
   CLI::App* demo = app.add_subcommand("demo", "Segment the sample CT (skull, brain) and render the default illustration");
   demo->add_option("DIR", d->dir, "Output folder (default siv-demo)");
   demo->add_option("--volume", d->volume, "The CT to use (default: the sample CT)");
-  demo->add_option("--size", d->size_px, "G-buffer size, longer side in pixels (default: the style's)");
+  demo->add_option("--size", d->size_px, "G-buffer size, longer side in pixels, 16..16384 (default: the style's)")
+      ->check(CLI::Range(16, 16384));
   demo->add_flag("-q,--quiet", d->quiet, "No progress bar");
   demo->add_flag("-f,--force", d->force, "Overwrite existing files in DIR");
   demo->callback([d, &action] { action = [d] { return run_demo(*d); }; });

@@ -22,7 +22,8 @@ void add_input_options(CLI::App& cmd, InputArgs& a) {
   cmd.add_option("--camera", a.camera, "Camera file (JSON); default: the session's, else framing the drawn segments");
   cmd.add_option("--view", a.view, "Frame the drawn segments from a named view: anterior, posterior, left, right, superior, inferior");
   cmd.add_flag("--perspective", a.perspective, "Perspective projection (default orthographic)");
-  cmd.add_option("--size", a.size_px, "G-buffer size: its longer side in pixels (default: the style's)");
+  cmd.add_option("--size", a.size_px, "G-buffer size: its longer side in pixels, 16..16384 (default: the style's)")
+      ->check(CLI::Range(16, 16384));
   add_volume_input_options(cmd, a.input);
 }
 

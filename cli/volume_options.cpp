@@ -54,9 +54,11 @@ void add_volume_input_options(CLI::App& cmd, VolumeInputOptions& o) {
 VolumeReadParams make_read_params(const VolumeInputOptions& o) {
   VolumeReadParams p;
   if (o.max_memory_gib != 0) {
-    if (!(std::isfinite(o.max_memory_gib) && o.max_memory_gib > 0))
-      throw InputError("", "--max-memory", "must be a positive number of GiB");
+    // 2^34 GiB = 2^64 bytes: above it the byte count does not fit (and every volume fits anyway).
+    if (!(std::isfinite(o.max_memory_gib) && o.max_memory_gib > 0 && o.max_memory_gib < 17179869184.0))
+      throw InputError("", "--max-memory", "must be a positive number of GiB below 2^34");
     p.options.max_volume_bytes = static_cast<std::uint64_t>(o.max_memory_gib * 1073741824.0);
+    if (p.options.max_volume_bytes == 0) throw InputError("", "--max-memory", "is less than one byte");
   }
   Eigen::Vector3d spacing = Eigen::Vector3d::Ones();
   if (!o.spacing.empty()) {

@@ -234,7 +234,7 @@ Camera camera_from_json(const nlohmann::json& json, const std::filesystem::path&
 }
 
 Camera read_camera(const std::filesystem::path& path) {
-  return camera_from_json(parse_json_strict(read_text_file(path), path), path, "camera");
+  return camera_from_json(parse_json_strict(read_text_file(path, max_json_bytes(), "JSON"), path), path, "camera");
 }
 
 void write_camera(const Camera& camera, const std::filesystem::path& path) {

@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 
@@ -32,18 +34,26 @@ UniqueFile open_for_reading(const std::filesystem::path& path) {
   return f;
 }
 
+[[noreturn]] void throw_too_large(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& field) {
+  throw ResourceError(path, field,
+                      "the file is larger than " + std::to_string(max_bytes) + " bytes, more than SIV reads for it" +
+                          (field == "JSON" ? " (raise it with SIV_MAX_JSON_BYTES)" : std::string()));
+}
+
 template <class Buffer>
-Buffer read_all(const std::filesystem::path& path) {
+Buffer read_all(const std::filesystem::path& path, std::uint64_t max_bytes = UINT64_MAX, const std::string& field = "") {
   UniqueFile f = open_for_reading(path);
   Buffer out;
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > max_bytes) throw_too_large(path, max_bytes, field);
   if (!ec) out.reserve(static_cast<std::size_t>(size));
   char chunk[1 << 16];
   for (;;) {
     const std::size_t n = std::fread(chunk, 1, sizeof chunk, f.get());
     const auto* p = reinterpret_cast<const typename Buffer::value_type*>(chunk);
     out.insert(out.end(), p, p + n);
+    if (out.size() > max_bytes) throw_too_large(path, max_bytes, field);
     if (n < sizeof chunk) break;
   }
   if (std::ferror(f.get())) throw IoError(path, "read failed: " + errno_text());
@@ -55,6 +65,55 @@ Buffer read_all(const std::filesystem::path& path) {
 std::vector<std::byte> read_file(const std::filesystem::path& path) { return read_all<std::vector<std::byte>>(path); }
 
 std::string read_text_file(const std::filesystem::path& path) { return read_all<std::string>(path); }
+
+std::vector<std::byte> read_file(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& field) {
+  return read_all<std::vector<std::byte>>(path, max_bytes, field);
+}
+
+std::string read_text_file(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& field) {
+  return read_all<std::string>(path, max_bytes, field);
+}
+
+std::string read_header_text(const std::filesystem::path& path, std::size_t max_bytes, const std::string& field) {
+  UniqueFile f = open_for_reading(path);
+  std::string out;
+  char chunk[1 << 14];
+  for (;;) {
+    const std::size_t n = std::fread(chunk, 1, sizeof chunk, f.get());
+    const std::size_t searched_from = out.size() > 2 ? out.size() - 2 : 0;
+    out.append(chunk, n);
+    // The first blank line ends the header.
+    for (std::size_t i = out.find('\n', searched_from); i != std::string::npos; i = out.find('\n', i + 1)) {
+      std::size_t j = i + 1;
+      if (j < out.size() && out[j] == '\r') ++j;
+      if (j < out.size() && out[j] == '\n') {
+        out.resize(j + 1);
+        return out;
+      }
+    }
+    if (out.size() > max_bytes)
+      throw InputError(path, field,
+                       "no end of the header (a blank line) in the first " + std::to_string(max_bytes) +
+                           " bytes; not a header SIV reads");
+    if (n < sizeof chunk) break;
+  }
+  if (std::ferror(f.get())) throw IoError(path, "read failed: " + errno_text());
+  return out;
+}
+
+std::uint64_t max_json_bytes() {
+  constexpr std::uint64_t kDefault = std::uint64_t{64} << 20;
+  const char* env = std::getenv("SIV_MAX_JSON_BYTES");
+  if (!env || !*env) return kDefault;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(env, &end, 10);
+  if (errno != 0 || *end != '\0' || v == 0 || env[0] == '-' || env[0] == '+' || env[0] == ' ')
+    throw InputError("", "SIV_MAX_JSON_BYTES",
+                     "the environment variable holds \"" + std::string(env) +
+                         "\"; set it to a positive whole number of bytes or unset it");
+  return v;
+}
 
 void write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes) {
   const PendingFile one{path, {bytes.begin(), bytes.end()}};

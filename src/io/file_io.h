@@ -17,6 +17,19 @@ std::vector<std::byte> read_file(const std::filesystem::path& path);
 // Reads the whole file as text (bytes unchanged).
 std::string read_text_file(const std::filesystem::path& path);
 
+// Reads the whole file, refusing (ResourceError naming `field`) before reading one that is larger than
+// max_bytes, or that grows past it while being read (a device or a pipe such as /dev/zero).
+std::vector<std::byte> read_file(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& field);
+std::string read_text_file(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& field);
+
+// The start of a file up to and including its first blank line ("\n\n" or "\n\r\n"), or the whole file if
+// it has none: a header read before its data. InputError naming `field` if neither comes within max_bytes.
+std::string read_header_text(const std::filesystem::path& path, std::size_t max_bytes, const std::string& field);
+
+// The most bytes a JSON file (style, session, camera) may hold: 64 MiB, or SIV_MAX_JSON_BYTES when set.
+// Throws InputError naming the variable if it is set to anything but a positive whole number.
+std::uint64_t max_json_bytes();
+
 // Writes `bytes` to `path` through a temporary file in the same folder and a rename.
 // Throws IoError on any failure, leaving neither the temporary nor a partial `path` behind.
 void write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes);

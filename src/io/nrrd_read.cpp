@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
 #include "core/error.h"
+#include "core/warnings.h"
 #include "io/file_io.h"
 #include "io/nrrd.h"
 #include "io/nrrd_header.h"
@@ -14,6 +16,12 @@
 
 namespace siv {
 namespace {
+
+std::string spacing_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 // Total bytes of all samples, refused before allocation when over the limit.
 std::uint64_t checked_sample_bytes(const NrrdHeader& h, const ReadOptions& options, const std::filesystem::path& file) {
@@ -168,10 +176,48 @@ ByteOrder read_nrrd_samples(const NrrdHeader& h, std::span<const std::byte> file
   return order;
 }
 
+namespace {
+
+void check_data_length(const NrrdHeader& h, const std::filesystem::path& path, std::uint64_t total) {
+  // Before the samples are allocated: raw data must be all there, and gzip data can inflate at most
+  // 1032-fold (deflate's longest match per bit), so a short file declaring gigabytes is refused at once.
+  if (h.line_skip != 0) return;  // lines are counted in the data; the decoder checks them
+  auto check = [&](const std::filesystem::path& file, std::uint64_t offset, std::uint64_t share) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) return;  // a pipe or device: the decoder checks
+    const std::uint64_t size = std::filesystem::file_size(file, ec);
+    if (ec) return;
+    const std::uint64_t data = size > offset ? size - offset : 0;
+    if (h.encoding == NrrdEncoding::Raw && h.byte_skip >= 0) {
+      const std::uint64_t need = static_cast<std::uint64_t>(h.byte_skip) + share;
+      if (data != need)
+        throw InputError(file, "sizes",
+                         "raw data hold " + std::to_string(data) + " bytes, the header declares " + std::to_string(need) +
+                             (h.byte_skip > 0 ? " (with the byte skip)" : "") +
+                             (data < need ? " (truncated file?)" : ""));
+    } else if (h.encoding == NrrdEncoding::Raw && data < share) {
+      throw InputError(file, "sizes",
+                       "raw data hold " + std::to_string(data) + " bytes, the header declares " + std::to_string(share) +
+                           " (truncated file?)");
+    } else if (h.encoding == NrrdEncoding::Gzip && h.byte_skip == 0 && share > 0 && data * 1032 + 1024 < share) {
+      throw InputError(file, "sizes",
+                       "gzip data of " + std::to_string(data) + " bytes cannot inflate to the " + std::to_string(share) +
+                           " bytes the header declares (truncated file?)");
+    }
+  };
+  if (h.data_files.empty()) return check(path, h.data_offset, total);
+  const std::uint64_t share = total / h.data_files.size();
+  if (h.data_subdimension == 0)
+    for (const auto& f : h.data_files) check(f, 0, share);
+}
+
+}  // namespace
+
 Volume read_nrrd(const std::filesystem::path& path, const ReadOptions& options) {
-  const std::vector<std::byte> bytes = read_file(path);
-  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  const NrrdHeader h = parse_nrrd_header(text, path);
+  // The header first: a huge or endless file is refused for what it declares before its data are read.
+  constexpr std::size_t kMaxHeaderBytes = 16u << 20;
+  const std::string head = read_header_text(path, kMaxHeaderBytes, "header");
+  const NrrdHeader h = parse_nrrd_header(head, path);
 
   // Which axes are spatial: those with a space direction, or (without directions) all axes of size > 1
   // when there are more than three. Non-spatial axes must have a single sample.
@@ -211,8 +257,16 @@ Volume read_nrrd(const std::filesystem::path& path, const ReadOptions& options) 
       axes.col(static_cast<int>(i)) = embed(*h.space_directions[static_cast<std::size_t>(spatial[i])]);
   } else {
     for (std::size_t i = 0; i < spatial.size(); ++i) {
-      const double s = h.spacings.empty() ? 1.0 : h.spacings[static_cast<std::size_t>(spatial[i])];
-      axes(static_cast<int>(i), static_cast<int>(i)) = std::isfinite(s) && s != 0 ? s : 1.0;
+      double s = h.spacings.empty() ? 1.0 : h.spacings[static_cast<std::size_t>(spatial[i])];
+      if (std::isnan(s)) {  // NRRD's "unknown"
+        warn(path, "spacings", "the spacing of axis " + std::to_string(spatial[i]) + " is unknown (nan); 1 mm is assumed");
+        s = 1.0;
+      }
+      if (!(s > 0) || !std::isfinite(s))
+        throw InputError(path, "spacings",
+                         "the spacing of axis " + std::to_string(spatial[i]) + " is " + spacing_text(s) +
+                             "; spacings must be positive and finite");
+      axes(static_cast<int>(i), static_cast<int>(i)) = s;
     }
   }
   if (spatial.size() == 2) {  // a single slice: the third axis is the unit normal of the first two
@@ -222,6 +276,8 @@ Volume read_nrrd(const std::filesystem::path& path, const ReadOptions& options) 
   const Eigen::Vector3d origin = h.space_origin ? embed(*h.space_origin) : Eigen::Vector3d::Zero();
   Volume v;
   set_geometry_from_axes(v, axes, origin, path, geometry_field);  // header errors before reading the data
+  check_data_length(h, path, checked_sample_bytes(h, options, path));
+  const std::vector<std::byte> bytes = h.data_files.empty() ? read_file(path) : std::vector<std::byte>{};
   v.voxels = make_voxel_array(h.type, size);
   const auto out = voxel_bytes(v);
   if (read_nrrd_samples(h, bytes, path, options, out) != kHostByteOrder) swap_bytes_inplace(out, scalar_size(h.type));

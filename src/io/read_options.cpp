@@ -16,7 +16,11 @@ std::uint64_t default_max_volume_bytes() {
   std::uint64_t v = 0;
   const char* end = env + std::strlen(env);
   const auto [p, ec] = std::from_chars(env, end, v);
-  return (ec == std::errc() && p == end && v > 0) ? v : kDefault;
+  if (ec != std::errc() || p != end || v == 0)
+    throw InputError("", "SIV_MAX_VOLUME_BYTES",
+                     "the environment variable holds \"" + std::string(env) +
+                         "\"; set it to a positive whole number of bytes (e.g. 17179869184 for 16 GiB) or unset it");
+  return v;
 }
 
 std::uint64_t checked_voxel_bytes(Size3 size, ScalarType type, const ReadOptions& options,

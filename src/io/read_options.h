@@ -15,7 +15,8 @@
 namespace siv {
 
 // The memory a reader may allocate for voxels unless told otherwise: 8 GiB, or the value of the
-// environment variable SIV_MAX_VOLUME_BYTES (a byte count) when set to a positive integer.
+// environment variable SIV_MAX_VOLUME_BYTES (a byte count) when set. Throws InputError naming the variable
+// if it is set to anything but a positive whole number.
 std::uint64_t default_max_volume_bytes();
 
 struct ReadOptions {

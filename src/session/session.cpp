@@ -229,7 +229,7 @@ void check_operation(const Operation& op, const std::filesystem::path& file, con
 }
 
 Session read_session(const std::filesystem::path& path) {
-  const json root = parse_json_strict(read_text_file(path), path);
+  const json root = parse_json_strict(read_text_file(path, max_json_bytes(), "JSON"), path);
   const Reader r{{path}};
   r.expect_object(root, "");
   r.only_keys(root, "", {"format", "version", "volume", "segmentation", "operations", "camera", "style"});
@@ -243,17 +243,19 @@ Session read_session(const std::filesystem::path& path) {
                           (version.get<std::int64_t>() > kVersion ? " (written by a newer SIV?)" : ""));
 
   const std::filesystem::path folder = path.parent_path();
-  auto resolve = [&](const std::string& text) {
+  // Relative paths are relative to the session's folder, wherever siv runs.
+  auto resolve = [&](const std::string& text, const std::string& key) {
+    if (text.find('\0') != std::string::npos) r.fail(key, "the path holds a NUL character");
     const std::filesystem::path p(text);
     return p.is_absolute() || folder.empty() ? p.lexically_normal() : (folder / p).lexically_normal();
   };
   Session s;
   const std::string volume = r.string(r.required(root, "", "volume"), "volume");
   if (volume.empty()) r.fail("volume", "must name the volume file");
-  s.volume = resolve(volume);
+  s.volume = resolve(volume, "volume");
   if (const json* seg = r.optional(root, "segmentation")) {
     const std::string text = r.string(*seg, "segmentation");
-    if (!text.empty()) s.segmentation = resolve(text);
+    if (!text.empty()) s.segmentation = resolve(text, "segmentation");
   }
   if (const json* ops = r.optional(root, "operations")) {
     r.array(*ops, "operations");
@@ -268,6 +270,13 @@ Session read_session(const std::filesystem::path& path) {
     if (!v->is_object() && !v->is_null() && !v->is_string())
       r.fail("style", std::string("must be an object, a preset's name or null, found ") + Reader::type_name(*v));
     s.style = *v;
+    if (v->is_string()) {
+      // A style file (not a preset's name) is found beside the session, like the volume.
+      const std::string text = v->get<std::string>();
+      const bool is_path = text.find('/') != std::string::npos || (text.size() > 5 && text.ends_with(".json"));
+      if (is_path) s.style = resolve(text, "style").string();
+      else if (text.find('\0') != std::string::npos) r.fail("style", "the name holds a NUL character");
+    }
   }
   return s;
 }

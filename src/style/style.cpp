@@ -567,7 +567,7 @@ Style parse_style(const nlohmann::json& root, const std::filesystem::path& file)
 }
 
 Style read_style(const std::filesystem::path& path) {
-  return parse_style(parse_json_strict(read_text_file(path), path), path);
+  return parse_style(parse_json_strict(read_text_file(path, max_json_bytes(), "JSON"), path), path);
 }
 
 nlohmann::json style_to_json(const Style& s) {

@@ -1,7 +1,9 @@
 // The scanned volume: voxels, geometry and summary statistics.
 #include "volume/volume.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <sstream>
@@ -41,9 +43,23 @@ void set_geometry_from_axes(Volume& volume, const Eigen::Matrix3d& axes_mm, cons
   if (!origin_mm.allFinite()) throw InputError(file, field, "origin must be finite numbers");
   Eigen::Vector3d spacing;
   Eigen::Matrix3d direction;
+  // Voxels from a nanometre to a kilometre, and an origin within a million kilometres: anything beyond is
+  // a broken header, and would only reach the camera as an unexplained failure or a blank picture.
+  constexpr double kMinSpacing = 1e-6, kMaxSpacing = 1e6, kMaxOrigin = 1e12;
+  if (origin_mm.cwiseAbs().maxCoeff() > kMaxOrigin)
+    throw InputError(file, field,
+                     "the origin (" + std::to_string(origin_mm.x()) + ", " + std::to_string(origin_mm.y()) + ", " +
+                         std::to_string(origin_mm.z()) + ") mm lies more than 1e12 mm from zero");
   for (int c = 0; c < 3; ++c) {
     const double len = axes_mm.col(c).norm();
     if (!(len > 0)) throw InputError(file, field, "axis " + std::to_string(c) + " has zero length");
+    if (len < kMinSpacing || len > kMaxSpacing) {
+      char text[64];
+      std::snprintf(text, sizeof text, "%g", len);
+      throw InputError(file, field,
+                       "the voxel spacing along axis " + std::to_string(c) + " is " + text +
+                           " mm; SIV reads spacings of 1e-6 to 1e6 mm");
+    }
     spacing[c] = len;
     direction.col(c) = axes_mm.col(c) / len;
   }
@@ -82,8 +98,8 @@ ValueRange value_range(const Volume& v) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const auto s : a.data()) {
       const double d = static_cast<double>(s);
-      if (std::isnan(d)) {
-        ++r.nan_count;
+      if (!std::isfinite(d)) {
+        ++(std::isnan(d) ? r.nan_count : r.infinite_count);
         continue;
       }
       lo = std::min(lo, d);
@@ -103,9 +119,15 @@ std::vector<std::int64_t> histogram(const Volume& v, const ValueRange& range, in
   visit_voxels(v, [&](const auto& a) {
     for (const auto s : a.data()) {
       const double d = static_cast<double>(s);
-      if (!(d >= range.min && d <= range.max)) continue;
-      auto b = width > 0 ? static_cast<std::size_t>((d - range.min) / width * static_cast<double>(counts.size())) : 0;
-      ++counts[std::min(b, counts.size() - 1)];
+      if (!(d >= range.min && d <= range.max) || !std::isfinite(d)) continue;
+      // The bin as a double first, clamped before the cast. Halves where max - min overflows (doubles
+      // spanning more than the double range).
+      const double n = static_cast<double>(counts.size());
+      const double f = !(width > 0)          ? 0.0
+                       : std::isfinite(width) ? (d - range.min) / width * n
+                                              : (d / 2 - range.min / 2) / (range.max / 2 - range.min / 2) * n;
+      const double clamped = std::clamp(f, 0.0, static_cast<double>(counts.size() - 1));
+      ++counts[static_cast<std::size_t>(clamped)];
     }
   });
   return counts;

@@ -61,13 +61,15 @@ std::span<const std::byte> voxel_bytes(const Volume& v);
 std::span<std::byte> voxel_bytes(Volume& v);
 
 // Smallest and largest sample; NaNs are skipped (and counted).
+// The range of the finite samples; NaN and infinite samples are counted apart.
 struct ValueRange {
   double min = 0, max = 0;
   std::int64_t nan_count = 0;
+  std::int64_t infinite_count = 0;
 };
 ValueRange value_range(const Volume& v);
 
-// Samples counted in `bins` equal bins over [range.min, range.max] (NaNs not counted).
+// Samples counted in `bins` equal bins over [range.min, range.max] (NaN and infinite samples not counted).
 std::vector<std::int64_t> histogram(const Volume& v, const ValueRange& range, int bins);
 
 // Whether two volumes hold the same voxels (type, size and every sample bit for bit; NaN equals NaN).
