@@ -42,6 +42,7 @@ int run_gallery(GalleryArgs a) {
   ProgressBar bar(!a.quiet);
   const GBuffers gbuffers = cast_gbuffers(in.volume, in.segmentation, in.camera, in.style,
                                           [&](const std::string& stage, double f) { bar.update(stage, f); });
+  require_some_hit(gbuffers, in.segmentation, in.segmentation_path);
   const std::vector<StyleVariant> variants = style_variants(in.style, in.segmentation.label_count);
   std::vector<Drawing> drawings;
   std::vector<std::vector<std::uint8_t>> previews;

@@ -30,9 +30,13 @@ struct RenderArgs {
 };
 
 // Renders and reports; shared by render and demo.
-Illustration run_pipeline(const Volume& volume, const Segmentation& seg, const Camera& camera, const Style& style, bool quiet) {
+Illustration run_pipeline(const Volume& volume, const Segmentation& seg, const std::filesystem::path& seg_path,
+                          const Camera& camera, const Style& style, bool quiet) {
   ProgressBar bar(!quiet);
-  Illustration ill = illustrate(volume, seg, camera, style, [&](const std::string& stage, double f) { bar.update(stage, f); });
+  const auto progress = [&](const std::string& stage, double f) { bar.update(stage, f); };
+  GBuffers gbuffers = cast_gbuffers(volume, seg, camera, style, progress);
+  require_some_hit(gbuffers, seg, seg_path);
+  Illustration ill = illustrate(std::move(gbuffers), seg, camera, style, progress);
   bar.finish();
   int hits = 0;
   for (std::uint8_t l : ill.gbuffers.label.pixels()) hits += l != 0;
@@ -52,7 +56,7 @@ int run_render(const RenderArgs& a) {
   const Segmentation& seg = in.segmentation;
   const Style& style = in.style;
   const Camera& camera = in.camera;
-  const Illustration ill = run_pipeline(volume, seg, camera, style, a.quiet);
+  const Illustration ill = run_pipeline(volume, seg, in.segmentation_path, camera, style, a.quiet);
   write_outputs(ill.drawing, style, a.outputs);
   if (!a.dump_dir.empty()) dump_buffers(ill, a.dump_dir);
   if (!a.save_camera.empty()) write_camera(camera, a.save_camera);
@@ -114,7 +118,7 @@ int run_demo(const DemoArgs& a) {
   apply_operations(session.operations, volume, seg, context, "");
 
   const Camera camera = default_camera(volume, seg, style);
-  const Illustration ill = run_pipeline(volume, seg, camera, style, a.quiet);
+  const Illustration ill = run_pipeline(volume, seg, seg_path, camera, style, a.quiet);
 
   write_seg_nrrd(seg, seg_path);
   write_outputs(ill.drawing, style, outputs);

@@ -2,6 +2,7 @@
 #include "render_inputs.h"
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 #include "cli_files.h"
@@ -69,7 +70,8 @@ RenderInputs load_render_inputs(const InputArgs& a) {
     style.gbuffer.size_px = a.size_px;
   }
 
-  RenderInputs in{read_volume(volume_path, make_read_params(a.input)), {}, std::move(style), {}};
+  const VolumeReadParams read_params = make_read_params(a.input);
+  RenderInputs in{seg_path, read_volume(volume_path, read_params), {}, std::move(style), {}};
   in.segmentation = read_segmentation_file(seg_path, in.volume);
   const Volume& volume = in.volume;
   const Segmentation& seg = in.segmentation;
@@ -96,6 +98,20 @@ RenderInputs load_render_inputs(const InputArgs& a) {
     // Keep the framing: the look-at plane shows the same extent, seen from far enough back.
     camera.projection = Projection::Perspective;
     camera.distance_mm = 0.5 * camera.extent_mm / std::tan(0.5 * camera.fov_deg * 3.14159265358979323846 / 180);
+  }
+  // Every stage's memory from the sizes, before any work.
+  const std::uint64_t need = illustration_bytes_estimate(camera, volume);
+  if (need > read_params.options.max_volume_bytes) {
+    const auto gib = [](std::uint64_t b) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.1f GiB", static_cast<double>(b) / 1073741824.0);
+      return std::string(text);
+    };
+    throw ResourceError("", a.size_px ? "--size" : "gbuffer.size_px",
+                        "a " + std::to_string(camera.width_px) + " x " + std::to_string(camera.height_px) +
+                            " px illustration would need about " + gib(need) + ", more than the limit of " +
+                            gib(read_params.options.max_volume_bytes) +
+                            "; lower the size or raise the limit with --max-memory or SIV_MAX_VOLUME_BYTES");
   }
   in.camera = camera;
   return in;

@@ -28,6 +28,7 @@ struct InputArgs {
 void add_input_options(CLI::App& cmd, InputArgs& args);
 
 struct RenderInputs {
+  std::filesystem::path segmentation_path;  // for messages
   Volume volume;
   Segmentation segmentation;
   Style style;

@@ -143,12 +143,6 @@ std::vector<Operation> command_line_operations(CLI::App& cmd, const SegmentArgs&
   return ops;
 }
 
-std::filesystem::path description_path(const std::filesystem::path& labelmap) {
-  std::string s = labelmap.string();
-  for (const char* ext : {".nii.gz", ".nrrd", ".nii", ".nhdr", ".mha"})
-    if (ends_with(to_lower(s), ext)) return s.substr(0, s.size() - std::string(ext).size()) + "_labels.txt";
-  return s + "_labels.txt";
-}
 
 int run_segment(CLI::App& cmd, const SegmentArgs& a) {
   if (a.output.empty()) throw InputError("", "-o", "name the output segmentation (e.g. -o head.seg.nrrd)");
@@ -160,7 +154,7 @@ int run_segment(CLI::App& cmd, const SegmentArgs& a) {
     throw InputError(out, "-o", "the output must be a .seg.nrrd, or a labelmap .nrrd/.nii/.nii.gz");
   OutputTransaction tx(a.force);
   tx.add_output(out, "-o");
-  if (labelmap) tx.add_output(description_path(out), "-o");
+  if (labelmap) tx.add_output(labelmap_description_path(out), "-o");
   if (!a.session_out.empty()) tx.add_output(a.session_out, "--session");
 
   // The operations: the session's first, then the command line's.
@@ -190,7 +184,7 @@ int run_segment(CLI::App& cmd, const SegmentArgs& a) {
   if (seg_nrrd)
     write_seg_nrrd(seg, out);
   else
-    write_labelmap(seg, out, description_path(out));
+    write_labelmap(seg, out, labelmap_description_path(out));
   const auto counts = segment_voxel_counts(seg);
   for (const Segment& s : seg.segments) {
     const auto it = counts.find(s.id);

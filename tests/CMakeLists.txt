@@ -63,6 +63,8 @@ endif()
 
 # The command line, end to end (exit codes, messages, no partial output).
 add_test(NAME cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:siv> ${SIV_SHARE_DIR}/sample/cranium.nrrd)
+# Issue 16: outputs never inputs, races, signals, absurd headers and sizes, warnings (bounded RSS and time).
+add_test(NAME cli_hostile_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_input_test.sh $<TARGET_FILE:siv> ${SIV_SHARE_DIR}/sample/cranium.nrrd)
 
 # CTest names come from the test case names; brackets in a name break CMake's list handling in
 # catch_discover_tests (every later test would fold into one), so refuse them at configure time.

@@ -663,7 +663,8 @@ void check_raycast_params(const RaycastParams& p, const std::filesystem::path& f
     require_int_in(p.drawn_labels[i], 1, 255, file, where + ".drawn_labels[" + std::to_string(i) + "]");
   require_in(p.mask_sigma_voxels, 0, 3, file, where + ".mask_sigma_voxels");
   require_in(p.normal_sigma_voxels, 0, 4, file, where + ".normal_sigma_voxels");
-  require_above(p.step_voxels, 0, 1, file, where + ".step_voxels");
+  // Below 1/20 voxel the march only costs time (the hit is refined by bisection): 1e-9 would never end.
+  require_in(p.step_voxels, 0.05, 1, file, where + ".step_voxels");
   require_int_in(p.threads, 0, 1024, file, where + ".threads");
 }
 

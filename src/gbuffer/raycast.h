@@ -49,7 +49,7 @@ struct RaycastParams {
   double mask_sigma_voxels = 0.6;              // Gaussian smoothing of the mask before interpolation, voxels; 0..3
   double normal_sigma_voxels = 1.2;            // smoothing of the mask whose gradient gives normals, voxels; 0..4
                                                // (wider than the surface's: terraces of coarse slices vanish)
-  double step_voxels = 0.5;                    // march step, in voxels of the finest axis; (0, 1]
+  double step_voxels = 0.5;                    // march step, in voxels of the finest axis; [0.05, 1]
   bool shape_slices = false;                   // isosurface mode on grids whose slices are >= 1.25 times
                                                // coarser than the finest axis: shape-based interpolation
                                                // between them (raycast.cpp), for edges sharper than the slices

@@ -80,6 +80,30 @@ Illustration illustrate(GBuffers gbuffers, const Segmentation& segmentation, con
   return cache.take();
 }
 
+std::uint64_t illustration_bytes_estimate(const Camera& camera, const Volume& volume) {
+  constexpr std::uint64_t kBytesPerPixel = 128, kBytesPerVoxel = 12;
+  const auto pixels = static_cast<std::uint64_t>(std::max(camera.width_px, 0)) *
+                      static_cast<std::uint64_t>(std::max(camera.height_px, 0));
+  return pixels * kBytesPerPixel + static_cast<std::uint64_t>(volume.size().count()) * kBytesPerVoxel;
+}
+
+void require_some_hit(const GBuffers& gbuffers, const Segmentation& segmentation, const std::filesystem::path& file) {
+  for (const std::uint8_t l : gbuffers.label.pixels())
+    if (l != 0) return;
+  std::int64_t voxels = 0;
+  for (const auto& [id, n] : segment_voxel_counts(segmentation)) voxels += id != 0 ? n : 0;
+  const std::string picture = std::to_string(gbuffers.width()) + " x " + std::to_string(gbuffers.height());
+  if (voxels == 0)
+    throw InputError(file, "",
+                     "the segmentation is empty (no voxel belongs to a segment): the " + picture +
+                         " picture would be blank; nothing was written");
+  throw InputError(file, "",
+                   "no pixel of the " + picture + " picture hits a drawn segment, so it would be blank; nothing was "
+                   "written. The segments hold " + std::to_string(voxels) +
+                       " voxels: a segment needs a few voxels across to have a surface, the camera may look past "
+                       "them, or the style may draw none of their labels");
+}
+
 Illustration illustrate(const Volume& volume, const Segmentation& segmentation, const Camera& camera, const Style& style,
                         const StageProgressFn& progress) {
   return illustrate(cast_gbuffers(volume, segmentation, camera, style, progress), segmentation, camera, style, progress);

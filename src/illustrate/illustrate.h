@@ -66,6 +66,17 @@ GBuffers cast_gbuffers(const Volume& volume, const Segmentation& segmentation, c
 Illustration illustrate(GBuffers gbuffers, const Segmentation& segmentation, const Camera& camera, const Style& style,
                         const StageProgressFn& progress = {});
 
+// A bound on the memory illustrate() needs, in bytes, from the sizes alone, to refuse before any work what
+// exceeds the memory limit: 128 bytes a G-buffer pixel (the peak RSS of siv render on the sample CT grew by
+// 105-110 bytes a pixel from 1024 to 2048 px in the default, engraving and stipple styles) and 12 bytes a
+// voxel for the float fields the ray caster builds over the drawn segments.
+std::uint64_t illustration_bytes_estimate(const Camera& camera, const Volume& volume);
+
+// Throws InputError naming `file` (the segmentation's) when the buffers hold no hit: an empty picture is never
+// drawn silently. It says why it may be empty (an empty segmentation, segments too small for a surface,
+// a camera looking away, labels the style does not draw).
+void require_some_hit(const GBuffers& gbuffers, const Segmentation& segmentation, const std::filesystem::path& file);
+
 // The layer name of a label's technique: "<label name>/<technique>". The label's name is the style's, else
 // the names of the segments that carry the label joined by "+" ("skull+jaw"), else "label N".
 std::string layer_name(const Style& style, const Segmentation& segmentation, int label, const std::string& technique);

@@ -3,6 +3,7 @@
 #include "io/itksnap_labels.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -75,7 +76,33 @@ std::int64_t int_in(std::string_view word, std::int64_t lo, std::int64_t hi, con
   return v;
 }
 
+// Whether a '#' comment (trimmed) is meant as one of SIV's lines though not written "# SIV:": "#SIV:",
+// "# siv:", "#  SIV :", or "# SIV segment=2 ..." (the colon missing). SIV's own heading "# SIV interest
+// labels and ..." is an ordinary comment.
+bool looks_like_siv_line(std::string_view t) {
+  std::string_view r = trim(t.substr(1));
+  if (r.size() < 3 || to_lower(r.substr(0, 3)) != "siv") return false;
+  r = r.substr(3);
+  if (!r.empty() && !std::isspace(static_cast<unsigned char>(r.front())) && r.front() != ':') return false;
+  r = trim(r);
+  if (!r.empty() && r.front() == ':') return true;
+  const auto words = split_whitespace(r);
+  if (words.empty()) return false;
+  const std::string key = to_lower(words[0].substr(0, words[0].find('=')));
+  return words[0].find('=') != std::string_view::npos &&
+         (key == "segment" || key == "label_count" || key == "interest_label" || key == "parent");
+}
+
 }  // namespace
+
+std::filesystem::path labelmap_description_path(const std::filesystem::path& labelmap) {
+  const std::string s = labelmap.string();
+  const std::string lower = to_lower(s);
+  for (const std::string_view ext : {".nii.gz", ".nrrd", ".nii", ".nhdr", ".mha"})
+    if (lower.size() >= ext.size() && lower.compare(lower.size() - ext.size(), ext.size(), ext) == 0)
+      return s.substr(0, s.size() - ext.size()) + "_labels.txt";
+  return s + "_labels.txt";
+}
 
 std::string itksnap_description_text(const Segmentation& s, const std::filesystem::path& file) {
   std::string out =
@@ -115,7 +142,7 @@ std::string itksnap_description_text(const Segmentation& s, const std::filesyste
 ItksnapDescription parse_itksnap_description(std::string_view text, const std::filesystem::path& file) {
   ItksnapDescription d;
   std::set<int> indices, extra_indices;
-  std::size_t pos = 0;
+  std::size_t pos = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a UTF-8 byte order mark (Windows editors)
   for (int line_no = 1; pos < text.size(); ++line_no) {
     std::size_t eol = text.find('\n', pos);
     if (eol == std::string_view::npos) eol = text.size();
@@ -160,6 +187,9 @@ ItksnapDescription parse_itksnap_description(std::string_view text, const std::f
       d.extras.push_back(e);
       continue;
     }
+    if (t.front() == '#' && looks_like_siv_line(t))
+      throw InputError(file, field,
+                       "an SIV line is written \"# SIV: key=value ...\" (as SIV writes it), found \"" + std::string(t) + "\"");
     if (t.front() == '#') continue;
 
     // A label line: IDX R G B A VIS MSH "LABEL"
@@ -194,6 +224,8 @@ ItksnapDescription parse_itksnap_description(std::string_view text, const std::f
     l.visible = int_in(words[5], 0, 1, file, field, "VIS") == 1;
     l.mesh_visible = int_in(words[6], 0, 1, file, field, "MSH") == 1;
     l.name = std::string(rest.substr(1, close - 1));
+    if (std::any_of(l.name.begin(), l.name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+      throw InputError(file, field, "the label \"" + l.name + "\" holds a control character (a tab, ...)");
     if (!indices.insert(l.index).second) throw InputError(file, field, "label " + std::to_string(l.index) + " is described twice");
     d.labels.push_back(std::move(l));
   }
@@ -217,15 +249,25 @@ void write_labelmap(const Segmentation& s, const std::filesystem::path& volume_p
 
 Segmentation read_labelmap(const std::filesystem::path& volume_path, const std::optional<std::filesystem::path>& description_path,
                            const ReadOptions& options, LabelmapReadReport* report_out) {
-  LabelmapReadReport report;
   VolumeReadParams params;
   params.options = options;
   const Volume v = read_volume(volume_path, params);
+  Segmentation labels;
+  labels.labels = visit_voxels(v, [&](const auto& a) { return to_labels(a, volume_path); });
+  labels.spacing_mm = v.spacing_mm;
+  labels.origin_mm = v.origin_mm;
+  labels.direction = v.direction;
+  return describe_labelmap(std::move(labels), volume_path, description_path, report_out);
+}
+
+Segmentation describe_labelmap(Segmentation labelmap, const std::filesystem::path& volume_path,
+                               const std::optional<std::filesystem::path>& description_path, LabelmapReadReport* report_out) {
+  LabelmapReadReport report;
   Segmentation out;
-  out.labels = visit_voxels(v, [&](const auto& a) { return to_labels(a, volume_path); });
-  out.spacing_mm = v.spacing_mm;
-  out.origin_mm = v.origin_mm;
-  out.direction = v.direction;
+  out.labels = std::move(labelmap.labels);
+  out.spacing_mm = labelmap.spacing_mm;
+  out.origin_mm = labelmap.origin_mm;
+  out.direction = labelmap.direction;
 
   // The described labels
   std::map<std::uint16_t, int> line_of;  // for error messages about parents

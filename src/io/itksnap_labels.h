@@ -29,6 +29,10 @@ std::string itksnap_description_text(const Segmentation& segmentation, const std
 void write_labelmap(const Segmentation& segmentation, const std::filesystem::path& volume_path,
                     const std::filesystem::path& description_path);
 
+// The description file SIV writes beside a labelmap: "head.nrrd" -> "head_labels.txt" (also for .nii.gz,
+// .nii, .nhdr, .mha, any case); any other name gets "_labels.txt" appended.
+std::filesystem::path labelmap_description_path(const std::filesystem::path& labelmap);
+
 struct LabelmapReadReport {
   std::vector<std::string> warnings;  // one line each, for people
 };
@@ -41,6 +45,13 @@ struct LabelmapReadReport {
 Segmentation read_labelmap(const std::filesystem::path& volume_path,
                            const std::optional<std::filesystem::path>& description_path = std::nullopt,
                            const ReadOptions& options = {}, LabelmapReadReport* report = nullptr);
+
+// The segment table of read_labelmap for labels already read: `labelmap`'s labels and geometry are kept,
+// its segments replaced by those of the description (when given) and "Segment_<v>" for the other values.
+// `volume_path` names the labelmap in warnings. Throws as read_labelmap.
+Segmentation describe_labelmap(Segmentation labelmap, const std::filesystem::path& volume_path,
+                               const std::optional<std::filesystem::path>& description_path,
+                               LabelmapReadReport* report = nullptr);
 
 // One line of a description file, as parsed.
 struct ItksnapLabel {
@@ -62,7 +73,12 @@ struct ItksnapDescription {
   std::vector<Extra> extras;         // from "# SIV: segment=..." lines
 };
 
-// Parses description text; `file` names it in errors ("FILE: line 12: ...").
+// Parses description text; `file` names it in errors ("FILE: line 12: ..."). Strict: a label line is exactly
+// IDX (0..65535), R G B (0..255), A (0..1), VIS and MSH (0 or 1), whole numbers where ITK-SNAP writes them,
+// and a name in double quotes with no control character and nothing after it; an index is described once.
+// An SIV line is exactly "# SIV: key=value ..." with known keys; a comment that looks like one written
+// otherwise ("#SIV:", "# siv:", "# SIV segment=2") is an error rather than a comment silently skipped.
+// Blank lines and other '#' comments are skipped. Throws InputError naming `file` and the line.
 ItksnapDescription parse_itksnap_description(std::string_view text, const std::filesystem::path& file);
 
 }  // namespace siv

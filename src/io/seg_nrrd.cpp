@@ -11,6 +11,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/warnings.h"
 #include "io/compression.h"
 #include "io/file_io.h"
 #include "io/nrrd_header.h"
@@ -287,16 +288,24 @@ struct Flattening {
   bool plain = false;  // plain labelmap: the value is the id
 };
 
+// What flattening left out, for the warnings: the counts go to the report, the details here.
+struct FlattenTally {
+  std::map<std::pair<std::int64_t, std::uint32_t>, std::int64_t> unnamed;  // (layer, value) -> voxel samples
+  std::map<int, std::int64_t> outside_extent;                              // segment index -> voxel samples
+  std::map<std::pair<int, int>, std::int64_t> overlap;                     // (loser, winner) index -> voxels
+};
+
 template <class T>
 void flatten(const T* samples, const Flattening& f, Array3<std::uint16_t>& out, SegNrrdReadReport& report,
-             const std::filesystem::path& file) {
+             FlattenTally& tally, const std::filesystem::path& file) {
   const Size3 n = out.size();
+  std::vector<int> hit_segments;  // indices into segs of this voxel's segments, layer order
   std::int64_t idx = 0;
   for (std::int64_t z = 0; z < n.z; ++z)
     for (std::int64_t y = 0; y < n.y; ++y)
       for (std::int64_t x = 0; x < n.x; ++x, ++idx) {
         std::uint16_t result = 0;
-        int hits = 0;
+        hit_segments.clear();
         for (std::int64_t l = 0; l < f.layers; ++l) {
           const std::uint32_t v = label_of(samples[l + f.layers * idx], x, y, z, file);
           if (v == 0) continue;
@@ -308,19 +317,69 @@ void flatten(const T* samples, const Flattening& f, Array3<std::uint16_t>& out, 
           const std::int32_t k = v < lut.size() ? lut[v] : 0;
           if (k == 0) {
             ++report.unnamed_voxels;
+            ++tally.unnamed[{l, v}];
             continue;
           }
           const FileSegment& seg = (*f.segs)[static_cast<std::size_t>(k - 1)];
           if (!inside(seg.extent, x, y, z)) {
             ++report.outside_extent_voxels;
+            ++tally.outside_extent[seg.index];
             continue;
           }
-          ++hits;
+          hit_segments.push_back(seg.index);
           result = seg.siv_id;  // later layers win
         }
-        if (hits > 1) ++report.overlap_voxels;
+        if (hit_segments.size() > 1) {
+          ++report.overlap_voxels;
+          for (std::size_t i = 0; i + 1 < hit_segments.size(); ++i) ++tally.overlap[{hit_segments[i], hit_segments.back()}];
+        }
         out.data()[static_cast<std::size_t>(idx)] = result;
       }
+}
+
+// "a, b, c" of the first `shown` items, then "and N more".
+std::string listed(const std::vector<std::string>& items, std::size_t shown = 8) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size() && i < shown; ++i) out += (i ? ", " : "") + items[i];
+  if (items.size() > shown) out += " and " + std::to_string(items.size() - shown) + " more";
+  return out;
+}
+
+// The warnings for what flattening left out or chose (issue 16: no silent changes).
+void warn_flattening(const FlattenTally& tally, const SegNrrdReadReport& report, const std::vector<FileSegment>& segs,
+                     std::int64_t layers, const std::filesystem::path& file) {
+  if (report.unnamed_voxels) {
+    std::vector<std::string> values;
+    for (const auto& [key, count] : tally.unnamed)
+      values.push_back(std::to_string(key.second) + (layers > 1 ? " in layer " + std::to_string(key.first) : ""));
+    const bool one = report.unnamed_voxels == 1;
+    const std::string what = layers > 1 ? (one ? " layer sample holds a label value" : " layer samples hold label values")
+                                        : (one ? " voxel holds a label value" : " voxels hold label values");
+    warn(file, "data",
+         std::to_string(report.unnamed_voxels) + what + " no segment" + (layers > 1 ? " of their layer" : "") + " declares (" +
+             listed(values) + "); " + (one ? "it is" : "they are") + " left out");
+  }
+  for (const auto& [index, count] : tally.outside_extent) {
+    const FileSegment& s = segs[static_cast<std::size_t>(index)];
+    warn(file, seg_key(index, "Extent"),
+         std::to_string(count) + (count == 1 ? " voxel" : " voxels") + " of segment \"" + s.name +
+             (count == 1 ? "\" lies" : "\" lie") + " outside its extent " + std::to_string(s.extent[0]) + " " +
+             std::to_string(s.extent[1]) + " " + std::to_string(s.extent[2]) + " " + std::to_string(s.extent[3]) + " " +
+             std::to_string(s.extent[4]) + " " + std::to_string(s.extent[5]) + "; " + (count == 1 ? "it is" : "they are") +
+             " left out (as Slicer does)");
+  }
+  if (report.overlap_voxels) {
+    std::vector<std::string> pairs;
+    for (const auto& [key, count] : tally.overlap)
+      pairs.push_back("\"" + segs[static_cast<std::size_t>(key.second)].name + "\" (layer " +
+                      std::to_string(segs[static_cast<std::size_t>(key.second)].layer) + ") over \"" +
+                      segs[static_cast<std::size_t>(key.first)].name + "\" (layer " +
+                      std::to_string(segs[static_cast<std::size_t>(key.first)].layer) + ") in " + std::to_string(count));
+    warn(file, "data",
+         std::to_string(report.overlap_voxels) + (report.overlap_voxels == 1 ? " voxel belongs" : " voxels belong") +
+             " to segments in more than one layer; SIV keeps one segment per voxel, the one in the later layer: " +
+             listed(pairs));
+  }
 }
 
 template <class T>
@@ -358,13 +417,67 @@ bool parse_flag(const std::string& text, const std::filesystem::path& file, cons
   throw InputError(file, field, "must be 0 or 1, found \"" + std::string(t) + "\"");
 }
 
+// The largest label value a sample of `type` can hold (SIV's ids stop at 65535).
+std::int64_t max_label_value(ScalarType type) {
+  switch (type) {
+    case ScalarType::U8: return 255;
+    case ScalarType::I8: return 127;
+    case ScalarType::I16: return 32767;
+    default: return 65535;
+  }
+}
+
+// "32 x 32 x 32 voxels of (0.5, 0.5, 2) mm from (-1, -2, 3) mm" (a grid, for the messages).
+std::string grid_text(Size3 size, const Eigen::Vector3d& spacing_mm, const Eigen::Vector3d& origin_mm) {
+  auto v = [](const Eigen::Vector3d& x) { return "(" + number(x.x()) + ", " + number(x.y()) + ", " + number(x.z()) + ")"; };
+  return to_string(size) + " voxels of " + v(spacing_mm) + " mm from " + v(origin_mm) + " mm";
+}
+
+// The header's grid against the volume's, before any sample is decoded (issue 16: a header that declares
+// 2048 x 2048 x 512 voxels over a 32^3 volume is refused in microseconds, not after 6 GB and 26 s). Accepts
+// what place_on_volume_grid accepts from a file whose grid lies inside the volume's: the same spacing and
+// direction within kGridTolerance and an origin on one of the volume's voxels.
+constexpr double kGridTolerance = 1e-4;  // mm, or unitless for direction cosines: check_matches' tolerance
+
+void check_grid_fits(Size3 size, const Volume& geometry, const Volume& volume, const std::filesystem::path& file) {
+  const std::string source = volume.source_path.empty() ? "the volume" : volume.source_path.string();
+  const std::string grids = "the file's grid is " + grid_text(size, geometry.spacing_mm, geometry.origin_mm) + ", " +
+                            source + "'s is " + grid_text(volume.size(), volume.spacing_mm, volume.origin_mm);
+  if ((geometry.spacing_mm - volume.spacing_mm).cwiseAbs().maxCoeff() > kGridTolerance)
+    throw InputError(file, "space directions", "the voxel spacing differs from " + source + "'s: " + grids);
+  if ((geometry.direction - volume.direction).cwiseAbs().maxCoeff() > kGridTolerance) {
+    std::string m = "the axis directions differ from " + source + "'s:";
+    auto v = [](const Eigen::Vector3d& x) { return "(" + number(x.x()) + ", " + number(x.y()) + ", " + number(x.z()) + ")"; };
+    for (int c = 0; c < 3; ++c) m += " " + v(geometry.direction.col(c)) + " vs " + v(volume.direction.col(c));
+    throw InputError(file, "space directions", m);
+  }
+  const Eigen::Vector3d offset =
+      (volume.direction.transpose() * (geometry.origin_mm - volume.origin_mm)).cwiseQuotient(volume.spacing_mm);
+  const Eigen::Vector3d rounded = offset.array().round().matrix();
+  if ((offset - rounded).cwiseAbs().maxCoeff() * volume.spacing_mm.maxCoeff() > kGridTolerance)
+    throw InputError(file, "space origin", "the origin lies between the voxels of " + source + ": " + grids);
+  const Size3 n = volume.size();
+  const std::array<double, 3> o{rounded.x(), rounded.y(), rounded.z()};
+  const std::array<std::int64_t, 3> s{size.x, size.y, size.z}, vn{n.x, n.y, n.z};
+  bool fits = true;
+  for (std::size_t a = 0; a < 3; ++a)
+    fits = fits && o[a] >= 0 && o[a] + static_cast<double>(s[a]) <= static_cast<double>(vn[a]);
+  if (fits) return;
+  if (size.x > n.x || size.y > n.y || size.z > n.z)
+    throw InputError(file, "sizes", "the grid does not fit inside " + source + "'s: " + grids + "; refused before reading the samples");
+  throw InputError(file, "space origin",
+                   "the grid, shifted by (" + number(o[0]) + ", " + number(o[1]) + ", " + number(o[2]) +
+                       ") voxels, reaches outside " + source + "'s: " + grids + "; refused before reading the samples");
+}
+
 }  // namespace
 
-Segmentation read_seg_nrrd(const std::filesystem::path& path, const ReadOptions& options, SegNrrdReadReport* report_out) {
+Segmentation read_seg_nrrd(const std::filesystem::path& path, const ReadOptions& options, SegNrrdReadReport* report_out,
+                           const Volume* volume) {
   SegNrrdReadReport report;
-  const std::vector<std::byte> bytes = read_file(path);
-  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  const NrrdHeader h = parse_nrrd_header(text, path);
+  // The header first: the grid and the sizes are checked before the data are read, inflated or allocated.
+  constexpr std::size_t kMaxHeaderBytes = 16u << 20;  // Slicer's headers of 1000 segments are ~1 MB
+  const NrrdHeader h = parse_nrrd_header(read_header_text(path, kMaxHeaderBytes, "header"), path);
 
   // Space: LPS, or RAS converted to LPS.
   bool ras = false;
@@ -398,7 +511,6 @@ Segmentation read_seg_nrrd(const std::filesystem::path& path, const ReadOptions&
   const std::int64_t layers = first ? h.sizes[0] : 1;
   const auto fs = static_cast<std::size_t>(first);
   const Size3 size{h.sizes[fs], h.sizes[fs + 1], h.sizes[fs + 2]};
-  checked_voxel_bytes(size, ScalarType::U16, options, path, "sizes");
 
   // Geometry (LPS)
   const Eigen::Vector3d to_lps = ras ? Eigen::Vector3d(-1, -1, 1) : Eigen::Vector3d(1, 1, 1);
@@ -407,6 +519,8 @@ Segmentation read_seg_nrrd(const std::filesystem::path& path, const ReadOptions&
   const Eigen::Vector3d origin = h.space_origin ? Eigen::Vector3d(h.space_origin->head<3>().cwiseProduct(to_lps)) : Eigen::Vector3d::Zero();
   Volume geometry;
   set_geometry_from_axes(geometry, axes, origin, path, "space directions");
+  if (volume) check_grid_fits(size, geometry, *volume, path);
+  checked_voxel_bytes(size, ScalarType::U16, options, path, "sizes");
 
   // Key/value pairs: the Segmentation_* fields, SIV's label count, and the Segment<N>_* groups.
   std::map<std::string, std::string> kv;
@@ -478,8 +592,12 @@ Segmentation read_seg_nrrd(const std::filesystem::path& path, const ReadOptions&
       if (const std::string* v = get(flag)) parse_flag(*v, path, seg_key(i, flag));
     if (const std::string* v = get("LabelValue")) {
       fsg.label_value = parse_int(*v, {path, seg_key(i, "LabelValue")});
-      if (fsg.label_value < 1 || fsg.label_value > 65535)
-        throw InputError(path, seg_key(i, "LabelValue"), "must lie in 1..65535, found " + std::to_string(fsg.label_value));
+      const std::int64_t most = max_label_value(h.type);
+      if (fsg.label_value < 1 || fsg.label_value > most)
+        throw InputError(path, seg_key(i, "LabelValue"),
+                         "must lie in 1.." + std::to_string(most) +
+                             (most < 65535 ? " (the largest value the file's \"" + std::string(nrrd_type_name(h.type)) + "\" samples hold)" : "") +
+                             ", found " + std::to_string(fsg.label_value) + "; no voxel could hold it");
     }
     fsg.layer = layers > 1 ? i : 0;  // Slicer's default: one layer per segment
     if (const std::string* v = get("Layer")) fsg.layer = parse_int(*v, {path, seg_key(i, "Layer")});
@@ -564,6 +682,7 @@ Segmentation read_seg_nrrd(const std::filesystem::path& path, const ReadOptions&
     throw ResourceError(path, "sizes",
                         "the samples would need more than the limit of " + std::to_string(options.max_volume_bytes) +
                             " bytes (raise it with --max-memory or SIV_MAX_VOLUME_BYTES)");
+  const std::vector<std::byte> bytes = h.data_files.empty() ? read_file(path) : std::vector<std::byte>{};
   std::vector<std::byte> samples(static_cast<std::size_t>(sample_bytes));
   if (read_nrrd_samples(h, bytes, path, options, samples) != kHostByteOrder) swap_bytes_inplace(samples, scalar_size(h.type));
   out.labels = Array3<std::uint16_t>(size, 0);
@@ -571,6 +690,7 @@ Segmentation read_seg_nrrd(const std::filesystem::path& path, const ReadOptions&
   out.origin_mm = geometry.origin_mm;
   out.direction = geometry.direction;
 
+  FlattenTally tally;
   if (segs.empty()) {
     // A plain labelmap: one segment per distinct nonzero value.
     if (layers > 1)
@@ -580,7 +700,7 @@ Segmentation read_seg_nrrd(const std::filesystem::path& path, const ReadOptions&
     visit_samples(h.type, samples, [&](const auto* p) { collect_values(p, size.count(), size, present, path); });
     Flattening f;
     f.plain = true;
-    visit_samples(h.type, samples, [&](const auto* p) { flatten(p, f, out.labels, report, path); });
+    visit_samples(h.type, samples, [&](const auto* p) { flatten(p, f, out.labels, report, tally, path); });
     for (std::size_t v = 1; v < present.size(); ++v)
       if (present[v]) {
         Segment seg;
@@ -602,7 +722,7 @@ Segmentation read_seg_nrrd(const std::filesystem::path& path, const ReadOptions&
       if (lut.size() <= static_cast<std::size_t>(s.label_value)) lut.resize(static_cast<std::size_t>(s.label_value) + 1, 0);
       lut[static_cast<std::size_t>(s.label_value)] = s.index + 1;
     }
-    visit_samples(h.type, samples, [&](const auto* p) { flatten(p, f, out.labels, report, path); });
+    visit_samples(h.type, samples, [&](const auto* p) { flatten(p, f, out.labels, report, tally, path); });
 
     // The segment table, with unique names and parents resolved.
     std::map<std::string, std::uint16_t> siv_of;
@@ -636,19 +756,9 @@ Segmentation read_seg_nrrd(const std::filesystem::path& path, const ReadOptions&
     }
   }
 
-  // Say what was decided.
-  if (report.overlap_voxels)
-    report.warnings.push_back(std::to_string(report.overlap_voxels) +
-                              " voxels belong to segments in more than one layer; SIV keeps one segment per voxel: "
-                              "the one in the last layer (later layers win)");
-  if (report.unnamed_voxels)
-    report.warnings.push_back(std::to_string(report.unnamed_voxels) +
-                              " voxel samples hold a label value that no segment of their layer has; they are left unlabelled");
-  if (report.outside_extent_voxels)
-    report.warnings.push_back(std::to_string(report.outside_extent_voxels) +
-                              " voxel samples lie outside their segment's Extent; they are left unlabelled (as Slicer does)");
   report.layer_count = static_cast<int>(layers);
   check_segmentation(out, path);
+  warn_flattening(tally, report, segs, layers, path);  // once the file is known to be good
   if (report_out) *report_out = std::move(report);
   return out;
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <optional>
 #include <string>
 
 #include "io/itksnap_labels.h"
@@ -14,7 +15,21 @@ Segmentation read_segmentation_file(const std::filesystem::path& path, const Vol
   std::string name = path.string();
   std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   const bool is_nrrd = name.size() >= 5 && name.compare(name.size() - 5, 5, ".nrrd") == 0;
-  const Segmentation seg = is_nrrd ? read_seg_nrrd(path) : read_labelmap(path);
+
+  // The label description SIV writes beside a labelmap, when there is one.
+  const std::filesystem::path description = labelmap_description_path(path);
+  std::error_code ec;
+  const std::optional<std::filesystem::path> beside =
+      std::filesystem::exists(description, ec) ? std::optional(description) : std::nullopt;
+
+  Segmentation seg;
+  if (is_nrrd) {
+    SegNrrdReadReport report;
+    seg = read_seg_nrrd(path, {}, &report, &volume);
+    if (report.is_plain_labelmap && beside) seg = describe_labelmap(std::move(seg), path, beside);
+  } else {
+    seg = read_labelmap(path, beside);
+  }
   return place_on_volume_grid(seg, volume, path);
 }
 

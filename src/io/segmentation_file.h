@@ -10,7 +10,14 @@
 
 namespace siv {
 
-// Throws InputError / IoError naming the file for a bad or mismatched file.
+// Reads `path` onto the volume's grid:
+// - .nrrd (.seg.nrrd or a plain labelmap): read_seg_nrrd, its grid checked against the volume's before the
+//   samples are read; a plain labelmap takes the ITK-SNAP description beside it when there is one
+//   (labelmap_description_path: "head.nrrd" -> "head_labels.txt"), as `siv segment -o head.nrrd` writes.
+// - any other volume format (.nii, .nii.gz, .mha, ...): read_labelmap, with the description beside it when
+//   there is one; without, one segment per value (interest label 3).
+// Then place_on_volume_grid. What reading changed is reported through warn(). Throws InputError / IoError
+// naming the file for a bad or mismatched file.
 Segmentation read_segmentation_file(const std::filesystem::path& path, const Volume& volume);
 
 }  // namespace siv

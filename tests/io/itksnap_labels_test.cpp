@@ -7,6 +7,7 @@
 #include "io/file_io.h"
 #include "io/itksnap_labels.h"
 #include "io/nrrd.h"
+#include "io/segmentation_file.h"
 #include "support/test_paths.h"
 
 using namespace siv;
@@ -186,4 +187,115 @@ TEST_CASE("A labelmap whose values do not fit uint16 is refused", "[itksnap]") {
   v.voxels = f;
   write_nrrd(v, dir / "whole.nrrd");
   CHECK(read_labelmap(dir / "whole.nrrd").segments.size() == 1);
+}
+
+TEST_CASE("The description file's name beside a labelmap", "[itksnap]") {
+  CHECK(labelmap_description_path("out/head.nrrd") == "out/head_labels.txt");
+  CHECK(labelmap_description_path("head.nii.gz") == "head_labels.txt");
+  CHECK(labelmap_description_path("HEAD.NII") == "HEAD_labels.txt");
+  CHECK(labelmap_description_path("head.mha") == "head_labels.txt");
+  CHECK(labelmap_description_path("head") == "head_labels.txt");
+}
+
+TEST_CASE("read_segmentation_file reads a labelmap's description back from beside it", "[itksnap]") {
+  const auto dir = test::scratch_dir("itksnap_beside");
+  const Segmentation s = make_example();
+  Volume v;
+  v.voxels = Array3<std::int16_t>(s.labels.size(), 0);
+  v.spacing_mm = s.spacing_mm;
+  v.origin_mm = s.origin_mm;
+  v.direction = s.direction;
+  for (const char* name : {"head.nrrd", "head.nii.gz", "head.nii"}) {
+    INFO(name);
+    write_labelmap(s, dir / name, labelmap_description_path(dir / name));
+    const Segmentation back = read_segmentation_file(dir / name, v);
+    CHECK(back.labels == s.labels);
+    REQUIRE(back.segments.size() == 3);
+    CHECK(back.segments == s.segments);  // names, colours (multiples of 1/255), interest labels, parents
+    CHECK(back.segments[0].interest_label == 6);
+    CHECK(back.segments[1].parent == back.segments[0].id);
+    CHECK(back.label_count == 6);
+    std::filesystem::remove(labelmap_description_path(dir / name));
+  }
+
+  // Without a description: one segment per value with interest label 3, as before.
+  const Segmentation bare = read_segmentation_file(dir / "head.nrrd", v);
+  REQUIRE(bare.segments.size() == 2);
+  CHECK(bare.segments[0].name == "Segment_1");
+  CHECK(bare.segments[0].interest_label == kDefaultInterestLabel);
+  CHECK(bare.segments[1].parent == 0);
+  CHECK(read_segmentation_file(dir / "head.nii.gz", v).segments.size() == 2);
+
+  // A bad description beside it is an error, not skipped.
+  write_text(dir / "head_labels.txt", kItksnapHeader + "    1   255    0    0        1  1  1    \"a\n");
+  CHECK_THROWS_WITH(read_segmentation_file(dir / "head.nrrd", v),
+                    Catch::StartsWith((dir / "head_labels.txt").string() + ": line 15: "));
+}
+
+TEST_CASE("parse_itksnap_description refuses every malformed line, naming the file and the line", "[itksnap]") {
+  const std::string good = "    1   255    0    0        1  1  1    \"a\"\n";  // line 15
+  const std::vector<std::pair<std::string, int>> cases = {
+      {"    2   255    0    0        1  1    \"b\"\n", 16},            // 6 numbers
+      {"    2   255    0    0        1  1  1  1    \"b\"\n", 16},      // 8 numbers
+      {"\"b\"\n", 16},                                                   // no numbers
+      {"  two   255    0    0        1  1  1    \"b\"\n", 16},         // non-numeric index
+      {"  2.0   255    0    0        1  1  1    \"b\"\n", 16},         // fractional index
+      {"   -2   255    0    0        1  1  1    \"b\"\n", 16},         // negative index
+      {"65536   255    0    0        1  1  1    \"b\"\n", 16},         // index out of range
+      {"    2   red    0    0        1  1  1    \"b\"\n", 16},         // non-numeric colour
+      {"    2   255  256    0        1  1  1    \"b\"\n", 16},         // colour out of range
+      {"    2   255    0   -1        1  1  1    \"b\"\n", 16},         // negative colour
+      {"    2   255    0  0.5        1  1  1    \"b\"\n", 16},         // fractional colour
+      {"    2   255    0    0      1.5  1  1    \"b\"\n", 16},         // opacity above 1
+      {"    2   255    0    0     -0.1  1  1    \"b\"\n", 16},         // opacity below 0
+      {"    2   255    0    0      nan  1  1    \"b\"\n", 16},         // opacity not a number
+      {"    2   255    0    0        1  2  1    \"b\"\n", 16},         // visibility 2
+      {"    2   255    0    0        1  1 yes   \"b\"\n", 16},         // mesh visibility not a number
+      {"    2   255    0    0        1  1  1    \"b\n", 16},           // unterminated name
+      {"    2   255    0    0        1  1  1    b\n", 16},             // name without quotes
+      {"    2   255    0    0        1  1  1    b\"\n", 16},           // opening quote missing
+      {"    2   255    0    0        1  1  1    \"b\" extra\n", 16},   // text after the name
+      {"    2   255    0    0        1  1  1    \"a\"b\"\n", 16},      // a quote inside the name
+      {"    2   255    0    0        1  1  1    \"a\tb\"\n", 16},      // a tab inside the name
+      {"    1   255    0    0        1  1  1    \"again\"\n", 16},     // index described twice
+      {"\n# an ordinary comment\n\n    2   256    0    0        1  1  1    \"b\"\n", 19},  // counted past blanks
+      {"    2   255    0    0        1  1  1    \"b\"\r\n    3   255    0    0        1  1  1\r\n", 17},  // CRLF
+      {"# SIV: segment=1 colour=red\n", 16},                             // unknown SIV key
+      {"# SIV: segment=x\n", 16},                                        // non-numeric segment
+      {"# SIV: segment=1 interest_label=\n", 16},                        // empty value
+      {"# SIV: segment=1 interest_label=2 interest_label=3\n", 16},     // repeated key
+      {"# SIV: segment=1 parent=-1\n", 16},                              // negative parent
+      {"# SIV: segment 1\n", 16},                                        // not key=value
+      {"# SIV:\n", 16},                                                  // empty SIV line
+      {"# SIV: label_count=5 segment=1\n", 16},                          // label_count not alone
+      {"# SIV: label_count=300\n", 16},                                  // label count out of range
+      {"# SIV: label_count=5\n# SIV: label_count=6\n", 17},              // label_count twice
+      {"# SIV: segment=1\n# SIV: segment=1 parent=0\n", 17},             // segment twice
+      {"#SIV: segment=1 interest_label=2\n", 16},                        // no space after '#'
+      {"# siv: segment=1 interest_label=2\n", 16},                       // lower case
+      {"# SIV segment=1 interest_label=2\n", 16},                        // colon missing
+  };
+  REQUIRE(cases.size() >= 15);
+  for (const auto& [line, line_no] : cases) {
+    INFO(line);
+    try {
+      parse_itksnap_description(kItksnapHeader + good + line, "head_labels.txt");
+      FAIL("accepted");
+    } catch (const InputError& e) {
+      CHECK(e.file() == "head_labels.txt");
+      CHECK(e.field() == "line " + std::to_string(line_no));
+      CHECK_THAT(std::string(e.what()), Catch::StartsWith("head_labels.txt: line " + std::to_string(line_no) + ": "));
+    }
+  }
+
+  // Blank lines, ordinary comments (SIV's own heading among them) and a byte order mark are accepted.
+  const ItksnapDescription d = parse_itksnap_description(
+      "\xEF\xBB\xBF" + kItksnapHeader + good + "\n   \n\t\n#\n# SIV interest labels and segment parents (ITK-SNAP skips these comment lines):\n"
+      "# SIVERT wrote these\n# siv is a tool\n# SIV: label_count=5\n# SIV: segment=1 interest_label=2 parent=0\n",
+      "head_labels.txt");
+  REQUIRE(d.labels.size() == 1);
+  CHECK(d.labels[0].name == "a");
+  CHECK(d.label_count == 5);
+  REQUIRE(d.extras.size() == 1);
+  CHECK(d.extras[0].interest_label == 2);
 }

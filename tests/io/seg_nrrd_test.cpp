@@ -1,17 +1,34 @@
 // 3D Slicer's .seg.nrrd: round trips, the exact header SIV writes, hand-written Slicer headers (3D and
 // 4D with overlapping layers), plain labelmaps, and bad fields named in the errors.
+#include <sys/resource.h>
+
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <fstream>
 
 #include "core/error.h"
+#include "core/warnings.h"
+#include "io/compression.h"
 #include "io/file_io.h"
 #include "io/nrrd.h"
 #include "io/seg_nrrd.h"
+#include "io/segmentation_file.h"
 #include "support/test_paths.h"
 
 using namespace siv;
 
 namespace {
+
+// The warnings reported while it lives (the CLI prints them, or refuses with --strict).
+struct CapturedWarnings {
+  std::vector<Warning> list;
+  ScopedWarningSink sink{[this](const Warning& w) { list.push_back(w); }};
+};
+
+// A sink that refuses, as `--strict` does.
+struct StrictWarnings {
+  ScopedWarningSink sink{[](const Warning& w) { throw InputError(w.file, w.field, w.message); }};
+};
 
 void write_bytes(const std::filesystem::path& p, const std::string& header, const std::vector<std::uint8_t>& data) {
   std::ofstream f(p, std::ios::binary);
@@ -276,6 +293,7 @@ TEST_CASE("A 4D two-layer Slicer file is flattened: later layers win, and the ov
       "Segmentation_MasterRepresentation:=Binary labelmap\nSegmentation_ReferenceImageExtentOffset:=0 0 0\n\n";
   write_bytes(dir / "l.seg.nrrd", header, data);
   SegNrrdReadReport report;
+  CapturedWarnings warnings;
   const Segmentation s = read_seg_nrrd(dir / "l.seg.nrrd", {}, &report);
   CHECK(report.layer_count == 2);
   CHECK(report.overlap_voxels == 4);  // Mass's 2 voxels per slice x 2 slices
@@ -292,13 +310,36 @@ TEST_CASE("A 4D two-layer Slicer file is flattened: later layers win, and the ov
   CHECK(s.labels(1, 1, 0) == 1);
   CHECK(s.labels(0, 0, 0) == 2);
   CHECK(s.labels(0, 1, 0) == 0);
-  bool said_overlap = false, said_id = false;
-  for (const std::string& w : report.warnings) {
-    said_overlap = said_overlap || w.find("later layers win") != std::string::npos;
-    said_id = said_id || w.find("gets id 3") != std::string::npos;
+  REQUIRE(report.warnings.size() == 1);
+  CHECK(report.warnings[0].find("gets id 3") != std::string::npos);
+
+  // The overlap is a warning naming the voxels and the segments (issue 16), for every reader of the file.
+  const std::string overlap =
+      "4 voxels belong to segments in more than one layer; SIV keeps one segment per voxel, the one in the later "
+      "layer: \"Mass\" (layer 1) over \"Head\" (layer 0) in 4";
+  REQUIRE(warnings.list.size() == 1);
+  CHECK(warnings.list[0].file == dir / "l.seg.nrrd");
+  CHECK(warnings.list[0].field == "data");
+  CHECK(warnings.list[0].message == overlap);
+  Volume v;
+  v.voxels = Array3<std::int16_t>({4, 3, 2}, 0);
+  const Segmentation placed = read_segmentation_file(dir / "l.seg.nrrd", v);
+  CHECK(placed.labels == s.labels);
+  REQUIRE(warnings.list.size() == 2);
+  CHECK(warnings.list[1].message == overlap);
+  {
+    StrictWarnings strict;
+    CHECK_THROWS_WITH(read_segmentation_file(dir / "l.seg.nrrd", v), (dir / "l.seg.nrrd").string() + ": data: " + overlap);
   }
-  CHECK(said_overlap);
-  CHECK(said_id);
+
+  // A value no segment of its layer declares, in a 4D file, names the layer.
+  data[2 * 5 + 1] = 5;  // voxel (1, 1, 0), layer 1
+  write_bytes(dir / "u.seg.nrrd", header, data);
+  read_seg_nrrd(dir / "u.seg.nrrd");
+  REQUIRE(warnings.list.size() == 4);
+  CHECK(warnings.list[2].message ==
+        "1 layer sample holds a label value no segment of their layer declares (5 in layer 1); it is left out");
+  CHECK(warnings.list[3].message == overlap);
 }
 
 TEST_CASE("Voxels outside their segment's Extent and values no segment claims stay unlabelled", "[seg-nrrd]") {
@@ -307,6 +348,7 @@ TEST_CASE("Voxels outside their segment's Extent and values no segment claims st
   data[23] = 7;  // no segment has value 7
   write_bytes(dir / "e.seg.nrrd", slicer_header_3d("", "Segment0_Extent", "1 3 0 2 0 1"), data);
   SegNrrdReadReport report;
+  CapturedWarnings warnings;
   const Segmentation s = read_seg_nrrd(dir / "e.seg.nrrd", {}, &report);
   CHECK(report.unnamed_voxels == 1);
   CHECK(s.labels(3, 2, 1) == 0);
@@ -315,7 +357,14 @@ TEST_CASE("Voxels outside their segment's Extent and values no segment claims st
   CHECK(report.outside_extent_voxels == bone_at_x0);
   for (std::int64_t z = 0; z < 2; ++z)
     for (std::int64_t y = 0; y < 3; ++y) CHECK(s.labels(0, y, z) != 1);
-  CHECK(report.warnings.size() == 2);
+  CHECK(report.warnings.empty());
+  REQUIRE(bone_at_x0 == 1);
+  REQUIRE(warnings.list.size() == 2);
+  CHECK(warnings.list[0].field == "data");
+  CHECK(warnings.list[0].message == "1 voxel holds a label value no segment declares (7); it is left out");
+  CHECK(warnings.list[1].field == "Segment0_Extent");
+  CHECK(warnings.list[1].message ==
+        "1 voxel of segment \"bone\" lies outside its extent 1 3 0 2 0 1; it is left out (as Slicer does)");
 }
 
 TEST_CASE("A plain labelmap NRRD becomes one segment per value", "[seg-nrrd]") {
@@ -442,4 +491,149 @@ TEST_CASE("Writing an invalid segmentation fails before any file appears", "[seg
   CHECK_THROWS_AS(write_seg_nrrd(s, dir / "x.seg.nrrd"), InputError);
   CHECK_THROWS_AS(write_seg_nrrd(make_example({3, 3, 3}), dir / "x.seg.nrrd", {NrrdEncoding::Bzip2, 6}), InputError);
   CHECK(test::list_dir(dir).empty());
+}
+
+TEST_CASE("Voxels holding a label value no segment declares are a warning naming the count and the values", "[seg-nrrd]") {
+  const auto dir = test::scratch_dir("seg_nrrd_undeclared");
+  std::vector<std::uint8_t> data = kData3d;
+  data[0] = 7;
+  data[3] = 9;
+  data[5] = 9;
+  write_bytes(dir / "u.seg.nrrd", slicer_header_3d(), data);
+  SegNrrdReadReport report;
+  CapturedWarnings warnings;
+  const Segmentation s = read_seg_nrrd(dir / "u.seg.nrrd", {}, &report);
+  CHECK(report.unnamed_voxels == 3);
+  CHECK(s.labels(0, 0, 0) == 0);
+  CHECK(s.labels(3, 0, 0) == 0);
+  CHECK(s.labels(1, 1, 0) == 0);
+  CHECK(s.labels(1, 0, 0) == 1);  // declared values are kept
+  REQUIRE(warnings.list.size() == 1);
+  CHECK(to_string(warnings.list[0]) ==
+        (dir / "u.seg.nrrd").string() + ": data: 3 voxels hold label values no segment declares (7, 9); they are left out");
+
+  // --strict refuses the file; a file whose values are all declared gives no warning.
+  {
+    StrictWarnings strict;
+    CHECK_THROWS_WITH(read_seg_nrrd(dir / "u.seg.nrrd"), Catch::Contains("(7, 9); they are left out"));
+  }
+  write_bytes(dir / "ok.seg.nrrd", slicer_header_3d(), kData3d);
+  read_seg_nrrd(dir / "ok.seg.nrrd");
+  CHECK(warnings.list.size() == 1);
+}
+
+TEST_CASE("A label value the sample type cannot hold, or below 1, is an error naming the field", "[seg-nrrd]") {
+  const auto dir = test::scratch_dir("seg_nrrd_label_range");
+  struct Case {
+    std::string type, value;
+    bool ok;
+  };
+  const std::vector<Case> cases = {
+      {"unsigned char", "255", true},   {"unsigned char", "256", false}, {"unsigned char", "300", false},
+      {"unsigned char", "0", false},    {"unsigned char", "-1", false},  {"signed char", "127", true},
+      {"signed char", "128", false},    {"uchar", "1000", false},
+  };
+  int n = 0;
+  for (const Case& c : cases) {
+    INFO(c.type << " " << c.value);
+    const auto p = dir / ("v" + std::to_string(n++) + ".seg.nrrd");
+    write_bytes(p, replaced(slicer_header_3d("", "Segment0_LabelValue", c.value), "type: unsigned char", "type: " + c.type), kData3d);
+    if (c.ok) {
+      CapturedWarnings warnings;  // value 1 voxels are now undeclared
+      CHECK(find_segment(read_seg_nrrd(p), static_cast<std::uint16_t>(std::stoi(c.value))) != nullptr);
+      continue;
+    }
+    try {
+      read_seg_nrrd(p);
+      FAIL("no error");
+    } catch (const InputError& e) {
+      CHECK(e.file() == p);
+      CHECK(e.field() == "Segment0_LabelValue");
+      CHECK_THAT(std::string(e.what()), Catch::Contains("found " + c.value));
+    }
+  }
+  write_bytes(dir / "300.seg.nrrd", slicer_header_3d("", "Segment0_LabelValue", "300"), kData3d);
+  CHECK_THROWS_WITH(read_seg_nrrd(dir / "300.seg.nrrd"),
+                    (dir / "300.seg.nrrd").string() +
+                        ": Segment0_LabelValue: must lie in 1..255 (the largest value the file's \"uchar\" samples hold), "
+                        "found 300; no voxel could hold it");
+}
+
+TEST_CASE("A header whose grid does not fit the volume is refused before its samples are read", "[seg-nrrd]") {
+  const auto dir = test::scratch_dir("seg_nrrd_grid");
+  Volume v;
+  v.voxels = Array3<std::int16_t>({32, 32, 32}, 0);
+  v.spacing_mm = {0.5, 0.5, 2};
+  v.origin_mm = {-1, -2, 3};
+  v.source_path = "cranium.nrrd";
+
+  // 2048 x 2048 x 512 declared (4 GiB as labels), a 1 KiB gzip payload.
+  const std::vector<std::byte> zeros(1 << 10, std::byte{0});
+  const std::vector<std::byte> packed = deflate_bytes(zeros, DeflateFormat::Gzip);
+  std::vector<std::uint8_t> payload(packed.size());
+  std::transform(packed.begin(), packed.end(), payload.begin(), [](std::byte b) { return static_cast<std::uint8_t>(b); });
+  const std::string huge =
+      replaced(replaced(slicer_header_3d(), "sizes: 4 3 2", "sizes: 2048 2048 512"), "encoding: raw", "encoding: gzip");
+  write_bytes(dir / "huge.seg.nrrd", huge, payload);
+  rusage before{};
+  getrusage(RUSAGE_SELF, &before);
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    read_segmentation_file(dir / "huge.seg.nrrd", v);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.file() == dir / "huge.seg.nrrd");
+    CHECK(e.field() == "sizes");
+    CHECK(std::string(e.what()) ==
+          (dir / "huge.seg.nrrd").string() +
+              ": sizes: the grid does not fit inside cranium.nrrd's: the file's grid is 2048 x 2048 x 512 voxels of "
+              "(0.5, 0.5, 2) mm from (-1, -2, 3) mm, cranium.nrrd's is 32 x 32 x 32 voxels of (0.5, 0.5, 2) mm from "
+              "(-1, -2, 3) mm; refused before reading the samples");
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rusage after{};
+  getrusage(RUSAGE_SELF, &after);
+  CHECK(seconds < 1.0);                              // 26 s before the check moved ahead of decoding
+  CHECK(after.ru_maxrss - before.ru_maxrss < 100'000);  // kB: no gigabyte allocation touched
+  CHECK_THROWS_WITH(read_seg_nrrd(dir / "huge.seg.nrrd", {}, nullptr, &v), Catch::StartsWith((dir / "huge.seg.nrrd").string() + ": sizes: "));
+
+  // The other fields: each named, both grids in the message.
+  struct Case {
+    std::string from, to, field;
+  };
+  const std::vector<Case> cases = {
+      {"(0,0,2)", "(0,0,2.5)", "space directions"},            // spacing
+      {"(0.5,0,0) (0,0.5,0)", "(0,0.5,0) (0.5,0,0)", "space directions"},  // direction
+      {"space origin: (-1,-2,3)", "space origin: (-1.25,-2,3)", "space origin"},  // between voxels
+      {"space origin: (-1,-2,3)", "space origin: (-1.5,-2,3)", "space origin"},   // before the first voxel
+      {"space origin: (-1,-2,3)", "space origin: (14.5,-2,3)", "space origin"},  // x 31..34 of 0..31
+      {"sizes: 4 3 2", "sizes: 4 3 40", "sizes"},                              // z 0..39 of 0..31
+  };
+  int n = 0;
+  for (const Case& c : cases) {
+    INFO(c.to);
+    const auto p = dir / ("g" + std::to_string(n++) + ".seg.nrrd");
+    write_bytes(p, replaced(slicer_header_3d(), c.from, c.to), kData3d);
+    try {
+      read_segmentation_file(p, v);
+      FAIL("no error");
+    } catch (const InputError& e) {
+      CHECK(e.field() == c.field);
+      CHECK(e.file() == p);
+    }
+  }
+  // A grid of the volume's size shifted by a voxel names the origin and the shift.
+  Volume small = v;
+  small.voxels = Array3<std::int16_t>({4, 3, 2}, 0);
+  write_bytes(dir / "shifted.seg.nrrd", replaced(slicer_header_3d(), "space origin: (-1,-2,3)", "space origin: (-0.5,-2,3)"), kData3d);
+  CHECK_THROWS_WITH(read_segmentation_file(dir / "shifted.seg.nrrd", small),
+                    Catch::Contains(": space origin: the grid, shifted by (1, 0, 0) voxels, reaches outside cranium.nrrd's: "
+                                    "the file's grid is 4 x 3 x 2 voxels"));
+
+  // A crop inside the volume's grid (as Slicer writes) is read and moved onto it.
+  write_bytes(dir / "crop.seg.nrrd", replaced(slicer_header_3d(), "space origin: (-1,-2,3)", "space origin: (4,-2,7)"), kData3d);
+  const Segmentation placed = read_segmentation_file(dir / "crop.seg.nrrd", v);
+  CHECK(placed.labels.size() == Size3{32, 32, 32});
+  CHECK(placed.labels(10 + 1, 0, 2 + 0) == 1);  // file voxel (1, 0, 0) at offset (10, 0, 2)
+  CHECK(placed.labels(10 + 0, 1, 2 + 0) == 3);
 }

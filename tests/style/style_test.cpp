@@ -114,7 +114,7 @@ Style random_style(Pcg32& rng) {
   s.gbuffer.surface = rng.uniform() < 0.5 ? SurfaceMode::Subvoxel : SurfaceMode::Nearest;
   s.gbuffer.mask_sigma_voxels = rng.uniform(0, 3);
   s.gbuffer.normal_sigma_voxels = rng.uniform(0, 4);
-  s.gbuffer.step_voxels = rng.uniform(0.01, 1);
+  s.gbuffer.step_voxels = rng.uniform(0.05, 1);
   s.gbuffer.gradient = rng.uniform() < 0.5 ? GradientMethod::Regression : GradientMethod::CentralDifference;
   s.gbuffer.normals = rng.uniform() < 0.5 ? NormalSource::Mask : NormalSource::Volume;
   s.gbuffer.shape_slices = rng.uniform() < 0.5;
@@ -321,6 +321,8 @@ TEST_CASE("Values out of range name the key path", "[style]") {
       {"gbuffer.mask_sigma_voxels", 3.5},
       {"gbuffer.normal_sigma_voxels", 4.5},
       {"gbuffer.step_voxels", 0},
+      {"gbuffer.step_voxels", 1e-9},
+      {"gbuffer.step_voxels", 0.049},
       {"gbuffer.step_voxels", 1.5},
       {"light.theta_deg", 181},
       {"light.theta_deg", -1},
