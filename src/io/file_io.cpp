@@ -74,22 +74,17 @@ std::string read_text_file(const std::filesystem::path& path, std::uint64_t max_
   return read_all<std::string>(path, max_bytes, field);
 }
 
-std::string read_header_text(const std::filesystem::path& path, std::size_t max_bytes, const std::string& field) {
+std::string read_file_start(const std::filesystem::path& path, std::size_t max_bytes, const std::string& field,
+                            const std::function<std::size_t(std::string_view)>& header_end) {
   UniqueFile f = open_for_reading(path);
   std::string out;
   char chunk[1 << 14];
   for (;;) {
     const std::size_t n = std::fread(chunk, 1, sizeof chunk, f.get());
-    const std::size_t searched_from = out.size() > 2 ? out.size() - 2 : 0;
     out.append(chunk, n);
-    // The first blank line ends the header.
-    for (std::size_t i = out.find('\n', searched_from); i != std::string::npos; i = out.find('\n', i + 1)) {
-      std::size_t j = i + 1;
-      if (j < out.size() && out[j] == '\r') ++j;
-      if (j < out.size() && out[j] == '\n') {
-        out.resize(j + 1);
-        return out;
-      }
+    if (const std::size_t end = header_end(out); end != std::string::npos) {
+      out.resize(end);
+      return out;
     }
     if (out.size() > max_bytes)
       throw InputError(path, field,
@@ -99,6 +94,18 @@ std::string read_header_text(const std::filesystem::path& path, std::size_t max_
   }
   if (std::ferror(f.get())) throw IoError(path, "read failed: " + errno_text());
   return out;
+}
+
+std::string read_header_text(const std::filesystem::path& path, std::size_t max_bytes, const std::string& field) {
+  return read_file_start(path, max_bytes, field, [](std::string_view text) -> std::size_t {
+    // The first blank line ends the header.
+    for (std::size_t i = text.find('\n'); i != std::string_view::npos; i = text.find('\n', i + 1)) {
+      std::size_t j = i + 1;
+      if (j < text.size() && text[j] == '\r') ++j;
+      if (j < text.size() && text[j] == '\n') return j + 1;
+    }
+    return std::string::npos;
+  });
 }
 
 std::uint64_t max_json_bytes() {

@@ -5,8 +5,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace siv {
@@ -21,6 +23,12 @@ std::string read_text_file(const std::filesystem::path& path);
 // max_bytes, or that grows past it while being read (a device or a pipe such as /dev/zero).
 std::vector<std::byte> read_file(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& field);
 std::string read_text_file(const std::filesystem::path& path, std::uint64_t max_bytes, const std::string& field);
+
+// The start of a file, read in chunks until `header_end(text so far)` returns the length of a complete
+// header (the text is cut there; std::string::npos = not yet), or the file ends (the whole file). Throws
+// InputError naming `field` if no header end comes within max_bytes (e.g. /dev/zero).
+std::string read_file_start(const std::filesystem::path& path, std::size_t max_bytes, const std::string& field,
+                            const std::function<std::size_t(std::string_view)>& header_end);
 
 // The start of a file up to and including its first blank line ("\n\n" or "\n\r\n"), or the whole file if
 // it has none: a header read before its data. InputError naming `field` if neither comes within max_bytes.

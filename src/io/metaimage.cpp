@@ -562,6 +562,30 @@ std::string orientation_acronym(const Eigen::Matrix3d& direction) {
 }  // namespace
 
 Volume read_metaimage(const std::filesystem::path& path, const ReadOptions& options) {
+  // The header first (up to the ElementDataFile line), so a huge or endless file is refused for what it
+  // declares before its data are read.
+  {
+    constexpr std::size_t kMaxHeaderBytes = 16u << 20;
+    const std::string head = read_file_start(path, kMaxHeaderBytes, "ElementDataFile", [](std::string_view t) {
+      for (std::size_t pos = 0; pos < t.size();) {
+        const std::size_t eol = t.find('\n', pos);
+        if (eol == std::string_view::npos) break;
+        const std::string_view line = t.substr(pos, eol - pos);
+        const std::size_t eq = line.find('=');
+        if (eq != std::string_view::npos && canonical_key(trim(line.substr(0, eq))) == std::string_view("ElementDataFile"))
+          return eol + 1;
+        pos = eol + 1;
+      }
+      return std::string::npos;
+    });
+    const Header early = parse_header(std::as_bytes(std::span(head.data(), head.size())), path);
+    const Layout L = interpret(early, path);
+    const std::uint64_t total = checked_voxel_bytes(L.size, L.type, options, path, "DimSize");
+    std::error_code ec;
+    const bool local = to_lower(require(early, "ElementDataFile", path).value) == "local";
+    const auto size = std::filesystem::file_size(path, ec);
+    if (local && !ec && !L.compressed && L.header_size == 0) check_raw_size(size - head.size(), total, L.type, {path, "ElementDataFile"});
+  }
   const std::vector<std::byte> bytes = read_file(path);
   const Header header = parse_header(bytes, path);
   const Layout L = interpret(header, path);

@@ -47,6 +47,12 @@ NrrdHeader parse_nrrd_header(std::string_view text, const std::filesystem::path&
 // NRRD's name of a scalar type ("uchar", "short", "float", ...).
 std::string_view nrrd_type_name(ScalarType type);
 
+// Before the samples are allocated: throws InputError naming the data file and "sizes" when the data (the
+// attached part of `file`, or each detached data file) are too short to hold `total_bytes` of samples in the
+// header's encoding (raw exactly; hex, ascii, gzip and bzip2 by their densest possible coding), so a short
+// file declaring gigabytes costs nothing. Pipes and devices are left to the decoder.
+void check_nrrd_data_length(const NrrdHeader& header, const std::filesystem::path& file, std::uint64_t total_bytes);
+
 // Decodes the samples the header describes into `out` (exactly the bytes of all samples), from
 // `file_bytes` (the content of the header's file) or the detached data files. Returns the byte order the
 // samples are in (host order for ascii). Checks every byte count exactly; throws InputError naming the

@@ -39,7 +39,7 @@ std::uint64_t checked_sample_bytes(const NrrdHeader& h, const ReadOptions& optio
 
 std::span<const std::byte> skip_lines(std::span<const std::byte> data, std::int64_t lines, const std::filesystem::path& file) {
   for (std::int64_t i = 0; i < lines; ++i) {
-    const auto* nl = static_cast<const std::byte*>(std::memchr(data.data(), '\n', data.size()));
+    const auto* nl = data.empty() ? nullptr : static_cast<const std::byte*>(std::memchr(data.data(), '\n', data.size()));
     if (!nl) throw InputError(file, "line skip", "the data end after " + std::to_string(i) + " of " + std::to_string(lines) + " lines to skip");
     data = data.subspan(static_cast<std::size_t>(nl - data.data()) + 1);
   }
@@ -178,40 +178,69 @@ ByteOrder read_nrrd_samples(const NrrdHeader& h, std::span<const std::byte> file
 
 namespace {
 
-void check_data_length(const NrrdHeader& h, const std::filesystem::path& path, std::uint64_t total) {
-  // Before the samples are allocated: raw data must be all there, and gzip data can inflate at most
-  // 1032-fold (deflate's longest match per bit), so a short file declaring gigabytes is refused at once.
-  if (h.line_skip != 0) return;  // lines are counted in the data; the decoder checks them
-  auto check = [&](const std::filesystem::path& file, std::uint64_t offset, std::uint64_t share) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) return;  // a pipe or device: the decoder checks
-    const std::uint64_t size = std::filesystem::file_size(file, ec);
-    if (ec) return;
-    const std::uint64_t data = size > offset ? size - offset : 0;
-    if (h.encoding == NrrdEncoding::Raw && h.byte_skip >= 0) {
-      const std::uint64_t need = static_cast<std::uint64_t>(h.byte_skip) + share;
-      if (data != need)
-        throw InputError(file, "sizes",
-                         "raw data hold " + std::to_string(data) + " bytes, the header declares " + std::to_string(need) +
-                             (h.byte_skip > 0 ? " (with the byte skip)" : "") +
-                             (data < need ? " (truncated file?)" : ""));
-    } else if (h.encoding == NrrdEncoding::Raw && data < share) {
-      throw InputError(file, "sizes",
-                       "raw data hold " + std::to_string(data) + " bytes, the header declares " + std::to_string(share) +
-                           " (truncated file?)");
-    } else if (h.encoding == NrrdEncoding::Gzip && h.byte_skip == 0 && share > 0 && data * 1032 + 1024 < share) {
-      throw InputError(file, "sizes",
-                       "gzip data of " + std::to_string(data) + " bytes cannot inflate to the " + std::to_string(share) +
-                           " bytes the header declares (truncated file?)");
-    }
-  };
-  if (h.data_files.empty()) return check(path, h.data_offset, total);
-  const std::uint64_t share = total / h.data_files.size();
-  if (h.data_subdimension == 0)
-    for (const auto& f : h.data_files) check(f, 0, share);
+// The fewest encoded bytes that can hold `bytes` bytes of samples: raw 1:1, hex 2:1, ascii one digit and one
+// separator a value, gzip at most 1032-fold (deflate's longest match a bit), bzip2 at most about 46 MB a
+// block (900 kB after its run-length stage, runs of 255 in 5 bytes) of at least 10 bytes.
+std::uint64_t fewest_encoded_bytes(NrrdEncoding e, std::uint64_t bytes, std::size_t sample_size) {
+  switch (e) {
+    case NrrdEncoding::Raw: return bytes;
+    case NrrdEncoding::Hex: return 2 * bytes;
+    case NrrdEncoding::Ascii: return bytes == 0 ? 0 : 2 * (bytes / sample_size) - 1;
+    case NrrdEncoding::Gzip: return bytes / 1032;
+    case NrrdEncoding::Bzip2: return (bytes + 45'899'999) / 45'900'000 * 10;
+  }
+  return 0;
+}
+
+const char* encoding_word(NrrdEncoding e) {
+  switch (e) {
+    case NrrdEncoding::Raw: return "raw";
+    case NrrdEncoding::Gzip: return "gzip";
+    case NrrdEncoding::Bzip2: return "bzip2";
+    case NrrdEncoding::Ascii: return "ascii";
+    case NrrdEncoding::Hex: return "hex";
+  }
+  return "?";
 }
 
 }  // namespace
+
+void check_nrrd_data_length(const NrrdHeader& h, const std::filesystem::path& path, std::uint64_t total) {
+  // Each data source against its share of the samples, from the file sizes alone.
+  const std::uint64_t n = h.data_files.empty() ? 1 : h.data_files.size();
+  if (n == 0 || total % n != 0) return;  // the decoder names the uneven split
+  const std::uint64_t share = total / n;
+  const std::uint64_t skip_lines_bytes = h.line_skip > 0 ? static_cast<std::uint64_t>(h.line_skip) : 0;
+  auto check = [&](const std::filesystem::path& file, std::uint64_t offset) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) return;  // a pipe or device (or missing): the decoder says
+    const std::uint64_t size = std::filesystem::file_size(file, ec);
+    if (ec) return;
+    const std::uint64_t data = size > offset ? size - offset : 0;
+    const bool compressed = h.encoding == NrrdEncoding::Gzip || h.encoding == NrrdEncoding::Bzip2;
+    const std::uint64_t byte_skip = h.byte_skip > 0 ? static_cast<std::uint64_t>(h.byte_skip) : 0;
+    if (h.encoding == NrrdEncoding::Raw && h.line_skip == 0 && h.byte_skip >= 0) {
+      const std::uint64_t need = byte_skip + share;
+      if (data != need)
+        throw InputError(file, "sizes",
+                         "raw data hold " + std::to_string(data) + " bytes, the header declares " + std::to_string(need) +
+                             (byte_skip > 0 ? " (with the byte skip)" : "") + (data < need ? " (truncated file?)" : ""));
+      return;
+    }
+    // Compressed streams count the byte skip after decoding; the others before.
+    const std::uint64_t fewest = skip_lines_bytes + (compressed ? fewest_encoded_bytes(h.encoding, share + byte_skip, scalar_size(h.type))
+                                                                : byte_skip + fewest_encoded_bytes(h.encoding, share, scalar_size(h.type)));
+    if (data < fewest)
+      throw InputError(file, "sizes",
+                       "the data hold " + std::to_string(data) + " bytes, too few for the " + std::to_string(share) +
+                           " bytes of samples the header declares in " + std::string(encoding_word(h.encoding)) +
+                           " encoding" +
+                           (h.line_skip > 0 ? " after a line skip of " + std::to_string(h.line_skip) + " lines" : std::string()) +
+                           " (at least " + std::to_string(fewest) + " are needed; truncated file?)");
+  };
+  if (h.data_files.empty()) return check(path, h.data_offset);
+  for (const auto& f : h.data_files) check(f, 0);
+}
 
 Volume read_nrrd(const std::filesystem::path& path, const ReadOptions& options) {
   // The header first: a huge or endless file is refused for what it declares before its data are read.
@@ -276,7 +305,7 @@ Volume read_nrrd(const std::filesystem::path& path, const ReadOptions& options) 
   const Eigen::Vector3d origin = h.space_origin ? embed(*h.space_origin) : Eigen::Vector3d::Zero();
   Volume v;
   set_geometry_from_axes(v, axes, origin, path, geometry_field);  // header errors before reading the data
-  check_data_length(h, path, checked_sample_bytes(h, options, path));
+  check_nrrd_data_length(h, path, checked_sample_bytes(h, options, path));
   const std::vector<std::byte> bytes = h.data_files.empty() ? read_file(path) : std::vector<std::byte>{};
   v.voxels = make_voxel_array(h.type, size);
   const auto out = voxel_bytes(v);

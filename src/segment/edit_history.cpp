@@ -1,6 +1,7 @@
 // Multi-level undo and redo of segmentation edits, recorded as runs of changed voxels.
 #include "segment/edit_history.h"
 
+#include <algorithm>
 #include <limits>
 
 #include "core/error.h"
@@ -20,7 +21,14 @@ void apply(Segmentation& s, const EditRecord& r, Direction d) {
   auto labels = s.labels.data();
   const auto count = static_cast<std::int64_t>(labels.size());
   const char* what = d == Direction::Undo ? "undo" : "redo";
-  // Check everything before changing anything, so a failure leaves the labels as they were.
+  // Check everything before changing anything, so a failure leaves the segmentation as it was.
+  const std::vector<Segment>& expected = d == Direction::Undo ? r.table_after : r.table_before;
+  const std::vector<Segment>& wanted = d == Direction::Undo ? r.table_before : r.table_after;
+  if (r.changes_table && (r.table_at > s.segments.size() || expected.size() > s.segments.size() - r.table_at ||
+                          !std::equal(expected.begin(), expected.end(), s.segments.begin() + static_cast<std::ptrdiff_t>(r.table_at))))
+    throw Error(std::string(what) + " of \"" + r.description + "\": the segment table does not hold the " +
+                std::to_string(expected.size()) + " segments the record expects from position " + std::to_string(r.table_at) +
+                " (was the table changed outside the edit history?)");
   for (const VoxelRun& run : r.runs) {
     if (run.start < 0 || run.length == 0 || run.start + run.length > count)
       throw Error(std::string(what) + ": the record's run at " + std::to_string(run.start) + " does not fit the labels");
@@ -35,7 +43,15 @@ void apply(Segmentation& s, const EditRecord& r, Direction d) {
     const std::uint16_t value = d == Direction::Undo ? run.old_value : run.new_value;
     std::fill_n(labels.begin() + run.start, run.length, value);
   }
-  if (r.changes_table) s.segments = d == Direction::Undo ? r.table_before : r.table_after;
+  if (r.changes_table) {
+    const auto at = s.segments.begin() + static_cast<std::ptrdiff_t>(r.table_at);
+    const auto common = std::min(expected.size(), wanted.size());
+    std::copy_n(wanted.begin(), common, at);
+    if (wanted.size() > common)
+      s.segments.insert(at + static_cast<std::ptrdiff_t>(common), wanted.begin() + static_cast<std::ptrdiff_t>(common), wanted.end());
+    else
+      s.segments.erase(at + static_cast<std::ptrdiff_t>(common), at + static_cast<std::ptrdiff_t>(expected.size()));
+  }
 }
 
 }  // namespace

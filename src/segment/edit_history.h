@@ -1,6 +1,7 @@
 // Multi-level undo and redo of segmentation edits (the thesis had one level, 5.3.2). An edit is recorded as
 // the runs of voxels it changed, not a copy of the volume, so a region's record grows with the rows it
-// touches; table changes keep the segment table before and after (a few hundred bytes).
+// touches; table changes keep the part of the segment table they changed, before and after (one segment for
+// a rename, a few hundred bytes; the whole table for a delete).
 #pragma once
 
 #include <cstddef>
@@ -27,8 +28,9 @@ struct VoxelRun {
 struct EditRecord {
   std::string description;        // for people: "assign 1234 voxels to \"skull\""
   std::vector<VoxelRun> runs;     // ascending start, disjoint
-  bool changes_table = false;     // table_before/table_after hold the whole segment table
-  std::vector<Segment> table_before, table_after;
+  bool changes_table = false;     // the table changed: table_before/table_after hold the part that did,
+  std::size_t table_at = 0;       // from this position of the table (0 and the whole table for a delete);
+  std::vector<Segment> table_before, table_after;  // the segments outside that part are left as they were
   std::int64_t voxels_changed = 0;  // sum of the run lengths
   // Voxels the edit took from other segments (assign_region), as (segment id, count), ascending id.
   std::vector<std::pair<std::uint16_t, std::int64_t>> taken_from;
@@ -43,8 +45,9 @@ void append_voxel_change(std::vector<VoxelRun>& runs, std::int64_t index, std::u
                          std::uint16_t new_value);
 
 // Reverts (undo_edit) or re-applies (redo_edit) one record. Checks first that every recorded voxel holds
-// the value the record expects (new for undo, old for redo) and throws Error without changing anything if
-// not, since then the labels were edited behind the history's back.
+// the value the record expects (new for undo, old for redo), and the table the segments it expects there,
+// and throws Error without changing anything if not, since then the segmentation was edited behind the
+// history's back.
 void undo_edit(Segmentation& segmentation, const EditRecord& record);
 void redo_edit(Segmentation& segmentation, const EditRecord& record);
 

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "segment/segment_index.h"
 
 namespace siv {
 namespace {
@@ -41,10 +42,31 @@ void check_label(int label, int label_count, const std::filesystem::path& file, 
                      "interest label must lie in 1.." + std::to_string(label_count) + ", found " + std::to_string(label));
 }
 
-Segment& existing(Segmentation& s, std::uint16_t id, const char* what) {
-  Segment* seg = find_segment(s, id);
-  if (!seg) throw Error(std::string(what) + ": no segment has id " + std::to_string(id));
-  return *seg;
+// The index when it can answer (SegmentIndex::is_exact), else nullptr: then the table is scanned.
+SegmentIndex* usable(SegmentIndex& index) { return index.is_exact() ? &index : nullptr; }
+const SegmentIndex* usable(const SegmentIndex& index) { return index.is_exact() ? &index : nullptr; }
+
+// Position of the first segment with this id / name, from the index or by a scan; -1 when there is none.
+std::ptrdiff_t position_of(const Segmentation& s, const SegmentIndex* index, std::uint16_t id) {
+  if (index) return index->position(id);
+  const auto it = std::find_if(s.segments.begin(), s.segments.end(), [&](const Segment& x) { return x.id == id; });
+  return it == s.segments.end() ? -1 : it - s.segments.begin();
+}
+std::ptrdiff_t position_of(const Segmentation& s, const SegmentIndex* index, const std::string& name) {
+  if (index) return index->position(name);
+  const auto it = std::find_if(s.segments.begin(), s.segments.end(), [&](const Segment& x) { return x.name == name; });
+  return it == s.segments.end() ? -1 : it - s.segments.begin();
+}
+template <class Key>
+const Segment* lookup(const Segmentation& s, const SegmentIndex* index, const Key& key) {
+  const std::ptrdiff_t at = position_of(s, index, key);
+  return at < 0 ? nullptr : &s.segments[static_cast<std::size_t>(at)];
+}
+
+Segment& existing(Segmentation& s, const SegmentIndex* index, std::uint16_t id, const char* what) {
+  const std::ptrdiff_t at = position_of(s, index, id);
+  if (at < 0) throw Error(std::string(what) + ": no segment has id " + std::to_string(id));
+  return s.segments[static_cast<std::size_t>(at)];
 }
 
 void check_region_grid(const Segmentation& s, const Region& region, const char* what) {
@@ -61,38 +83,41 @@ Box3 clipped_bounds(const Region& region, Size3 size) {
   return b;
 }
 
-// Would making `parent` the parent of `id` close a loop? (walks up from parent)
-bool would_cycle(const Segmentation& s, std::uint16_t id, std::uint16_t parent) {
+// Would making `parent` the parent of `id` close a loop? (walks up from parent: O(its depth))
+bool would_cycle(const Segmentation& s, const SegmentIndex* index, std::uint16_t id, std::uint16_t parent) {
+  // A segment without children cannot become its own ancestor but through itself (the index's table has
+  // no loops: is_exact).
+  if (index && index->child_count(id) == 0) return parent == id;
   std::size_t steps = 0;
   for (std::uint16_t p = parent; p != 0; ++steps) {
     if (p == id) return true;
     if (steps > s.segments.size()) return true;  // an existing loop (check_segmentation reports it)
-    const Segment* ps = find_segment(s, p);
+    const Segment* ps = lookup(s, index, p);
     if (!ps) return false;
     p = ps->parent;
   }
   return false;
 }
 
-EditRecord table_change(Segmentation& s, std::vector<Segment> before, std::string description) {
+// The record of a change to one segment, `segment` (in the table), which was `before`.
+EditRecord segment_change(const Segmentation& s, const Segment& segment, Segment before, std::string description) {
   EditRecord r;
   r.description = std::move(description);
   r.changes_table = true;
-  r.table_before = std::move(before);
-  r.table_after = s.segments;
+  r.table_at = static_cast<std::size_t>(&segment - s.segments.data());
+  r.table_before.push_back(std::move(before));
+  r.table_after.push_back(segment);
   return r;
 }
 
-template <class Segs>
-auto* find_by_id(Segs& segments, std::uint16_t id) {
-  auto it = std::find_if(segments.begin(), segments.end(), [&](const Segment& s) { return s.id == id; });
-  return it == segments.end() ? nullptr : &*it;
-}
-
-template <class Segs>
-auto* find_by_name(Segs& segments, const std::string& name) {
-  auto it = std::find_if(segments.begin(), segments.end(), [&](const Segment& s) { return s.name == name; });
-  return it == segments.end() ? nullptr : &*it;
+// `wanted`, or the first of `wanted (2)`, `wanted (3)`, ... that is not `taken`.
+template <class Taken>
+std::string first_free_name(const std::string& wanted, Taken&& taken) {
+  if (!taken(wanted)) return wanted;
+  for (std::size_t n = 2;; ++n) {
+    std::string candidate = wanted + " (" + std::to_string(n) + ")";
+    if (!taken(candidate)) return candidate;
+  }
 }
 
 constexpr double kTolerance = 1e-4;  // mm for spacing and origin, unitless for direction cosines
@@ -179,13 +204,13 @@ void check_segmentation(const Segmentation& s, const std::filesystem::path& file
     check_colour(seg.colour_rgba, file, where + ".colour");
     check_label(seg.interest_label, s.label_count, file, where + ".interest_label");
   }
+  const std::vector<bool> loops = parent_loops(s.segments);
   for (std::size_t i = 0; i < s.segments.size(); ++i) {
     const Segment& seg = s.segments[i];
     if (seg.parent == 0) continue;
     const std::string where = "segments[" + std::to_string(i) + "].parent";
     if (!ids.count(seg.parent)) throw InputError(file, where, "no segment has id " + std::to_string(seg.parent));
-    if (would_cycle(s, seg.id, seg.parent))
-      throw InputError(file, where, "segment " + in_quotes(seg.name) + " is its own ancestor");
+    if (loops[i]) throw InputError(file, where, "segment " + in_quotes(seg.name) + " is its own ancestor");
   }
 
   // The voxels
@@ -203,10 +228,40 @@ void check_segmentation(const Segmentation& s, const std::filesystem::path& file
     }
 }
 
-const Segment* find_segment(const Segmentation& s, std::uint16_t id) { return find_by_id(s.segments, id); }
-Segment* find_segment(Segmentation& s, std::uint16_t id) { return find_by_id(s.segments, id); }
-const Segment* find_segment_by_name(const Segmentation& s, const std::string& name) { return find_by_name(s.segments, name); }
-Segment* find_segment_by_name(Segmentation& s, const std::string& name) { return find_by_name(s.segments, name); }
+std::vector<bool> parent_loops(const std::vector<Segment>& segments) {
+  std::vector<std::int32_t> first(65536, -1);  // by id: position of the first segment holding it
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    if (first[segments[i].id] < 0) first[segments[i].id] = static_cast<std::int32_t>(i);
+  // Walk up from each segment not yet decided until a decided one, the end of the parents, or a segment of
+  // this walk (a loop); everything walked shares that fate. Every segment is walked once.
+  enum Fate : std::uint8_t { Unknown, Walking, NoLoop, Loop };
+  std::vector<std::uint8_t> fate(segments.size(), Unknown);
+  std::vector<std::size_t> walked;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    std::uint8_t found = NoLoop;
+    for (std::size_t j = i;;) {
+      if (fate[j] != Unknown) {
+        found = fate[j] == Walking ? std::uint8_t{Loop} : fate[j];
+        break;
+      }
+      fate[j] = Walking;
+      walked.push_back(j);
+      const std::uint16_t p = segments[j].parent;
+      if (p == 0 || first[p] < 0) break;
+      j = static_cast<std::size_t>(first[p]);
+    }
+    for (const std::size_t j : walked) fate[j] = found;
+    walked.clear();
+  }
+  std::vector<bool> out(segments.size());
+  for (std::size_t i = 0; i < segments.size(); ++i) out[i] = fate[i] == Loop;
+  return out;
+}
+
+const Segment* find_segment(const Segmentation& s, std::uint16_t id) { return lookup(s, nullptr, id); }
+Segment* find_segment(Segmentation& s, std::uint16_t id) { return const_cast<Segment*>(lookup(s, nullptr, id)); }
+const Segment* find_segment_by_name(const Segmentation& s, const std::string& name) { return lookup(s, nullptr, name); }
+Segment* find_segment_by_name(Segmentation& s, const std::string& name) { return const_cast<Segment*>(lookup(s, nullptr, name)); }
 
 Rgba default_colour(std::uint16_t id) {
   // Paul Tol's "muted" scheme (9 colours) followed by three of his "light" scheme.
@@ -227,86 +282,89 @@ Rgba default_colour(std::uint16_t id) {
 }
 
 std::string unique_segment_name(const Segmentation& s, const std::string& wanted) {
-  if (!find_segment_by_name(s, wanted)) return wanted;
-  for (std::size_t n = 2;; ++n) {
-    std::string candidate = wanted + " (" + std::to_string(n) + ")";
-    if (!find_segment_by_name(s, candidate)) return candidate;
-  }
+  return first_free_name(wanted, [&](const std::string& name) { return find_segment_by_name(s, name) != nullptr; });
 }
 
-std::uint16_t add_segment(Segmentation& s, std::string name, std::optional<Rgba> colour, int interest_label) {
+std::string unique_segment_name(const SegmentIndex& index, const std::string& wanted) {
+  return first_free_name(wanted, [&](const std::string& name) { return index.position(name) >= 0; });
+}
+
+namespace {
+
+std::uint16_t add_segment_to(Segmentation& s, SegmentIndex* index, std::string name, std::optional<Rgba> colour,
+                             int interest_label) {
   check_segment_name(name, {}, "name");
-  if (find_segment_by_name(s, name)) throw InputError({}, "name", "a segment named " + in_quotes(name) + " exists already");
+  if (lookup(s, index, name)) throw InputError({}, "name", "a segment named " + in_quotes(name) + " exists already");
   if (colour) check_colour(*colour, {}, "colour");
   check_label(interest_label, s.label_count, {}, "interest_label");
-  std::vector<bool> taken(65536, false);
-  for (const Segment& seg : s.segments) taken[seg.id] = true;
   std::uint32_t id = 1;
-  while (id < 65536 && taken[id]) ++id;
-  if (id == 65536) throw Error("add_segment: all 65535 segment ids are in use");
+  if (index) {
+    id = index->lowest_free_id();
+    if (id == 0) id = 65536;
+  } else {
+    std::vector<bool> taken(65536, false);
+    for (const Segment& seg : s.segments) taken[seg.id] = true;
+    while (id < 65536 && taken[id]) ++id;
+  }
+  if (id == 65536)
+    throw InputError({}, "id",
+                     "all 65535 segment ids are in use: a segmentation holds at most 65535 segments (its labels are "
+                     "16-bit), so " + in_quotes(name) + " cannot be added");
   Segment seg;
   seg.id = static_cast<std::uint16_t>(id);
   seg.name = std::move(name);
   seg.colour_rgba = colour ? *colour : default_colour(seg.id);
   seg.interest_label = interest_label;
   s.segments.push_back(std::move(seg));
+  if (index) index->appended(s.segments.back(), s.segments.size() - 1);
   return static_cast<std::uint16_t>(id);
 }
 
-EditRecord set_interest_label(Segmentation& s, std::uint16_t id, int interest_label) {
-  Segment& seg = existing(s, id, "set_interest_label");
+EditRecord set_interest_label_of(Segmentation& s, const SegmentIndex* index, std::uint16_t id, int interest_label) {
+  Segment& seg = existing(s, index, id, "set_interest_label");
   check_label(interest_label, s.label_count, {}, "interest_label");
-  std::vector<Segment> before = s.segments;
+  Segment before = seg;
   seg.interest_label = interest_label;
-  return table_change(s, std::move(before), "set the interest label of " + in_quotes(seg.name) + " to " + std::to_string(interest_label));
+  return segment_change(s, seg, std::move(before),
+                        "set the interest label of " + in_quotes(seg.name) + " to " + std::to_string(interest_label));
 }
 
-EditRecord set_colour(Segmentation& s, std::uint16_t id, const Rgba& colour) {
-  Segment& seg = existing(s, id, "set_colour");
+EditRecord set_colour_of(Segmentation& s, const SegmentIndex* index, std::uint16_t id, const Rgba& colour) {
+  Segment& seg = existing(s, index, id, "set_colour");
   check_colour(colour, {}, "colour");
-  std::vector<Segment> before = s.segments;
+  Segment before = seg;
   seg.colour_rgba = colour;
-  return table_change(s, std::move(before), "set the colour of " + in_quotes(seg.name));
+  return segment_change(s, seg, std::move(before), "set the colour of " + in_quotes(seg.name));
 }
 
-EditRecord set_name(Segmentation& s, std::uint16_t id, std::string name) {
-  Segment& seg = existing(s, id, "set_name");
+EditRecord set_name_of(Segmentation& s, SegmentIndex* index, std::uint16_t id, std::string name) {
+  Segment& seg = existing(s, index, id, "set_name");
   check_segment_name(name, {}, "name");
-  if (const Segment* other = find_segment_by_name(s, name); other && other->id != id)
+  if (const Segment* other = lookup(s, index, name); other && other->id != id)
     throw InputError({}, "name", "a segment named " + in_quotes(name) + " exists already");
-  std::vector<Segment> before = s.segments;
-  const std::string old = seg.name;
+  Segment before = seg;
   seg.name = std::move(name);
-  return table_change(s, std::move(before), "rename " + in_quotes(old) + " to " + in_quotes(seg.name));
+  if (index) index->renamed(before.name, seg);
+  return segment_change(s, seg, before, "rename " + in_quotes(before.name) + " to " + in_quotes(seg.name));
 }
 
-EditRecord set_parent(Segmentation& s, std::uint16_t id, std::uint16_t parent) {
-  Segment& seg = existing(s, id, "set_parent");
+EditRecord set_parent_of(Segmentation& s, SegmentIndex* index, std::uint16_t id, std::uint16_t parent) {
+  Segment& seg = existing(s, index, id, "set_parent");
   if (parent != 0) {
-    const Segment* p = find_segment(s, parent);
+    const Segment* p = lookup(s, index, parent);
     if (!p) throw InputError({}, "parent", "no segment has id " + std::to_string(parent));
-    if (would_cycle(s, id, parent))
+    if (would_cycle(s, index, id, parent))
       throw InputError({}, "parent", in_quotes(p->name) + " cannot be the parent of " + in_quotes(seg.name) + ": that would make a loop");
   }
-  std::vector<Segment> before = s.segments;
+  Segment before = seg;
   seg.parent = parent;
-  return table_change(s, std::move(before), "set the parent of " + in_quotes(seg.name));
+  if (index) index->reparented(before.parent, parent);
+  return segment_change(s, seg, std::move(before), "set the parent of " + in_quotes(seg.name));
 }
 
-void set_label_count(Segmentation& s, int label_count) {
-  if (label_count < 1 || label_count > kMaxLabelCount)
-    throw InputError({}, "label_count", "must lie in 1.." + std::to_string(kMaxLabelCount) + ", found " + std::to_string(label_count));
-  for (const Segment& seg : s.segments)
-    if (seg.interest_label > label_count)
-      throw InputError({}, "label_count",
-                       "segment " + in_quotes(seg.name) + " has interest label " + std::to_string(seg.interest_label) +
-                           ", above the new count " + std::to_string(label_count));
-  s.label_count = label_count;
-}
-
-EditRecord assign_region(Segmentation& s, const Region& region, std::uint16_t segment_id) {
+EditRecord assign_region_to(Segmentation& s, const SegmentIndex* index, const Region& region, std::uint16_t segment_id) {
   check_region_grid(s, region, "assign_region");
-  const Segment& seg = existing(s, segment_id, "assign_region");
+  const Segment& seg = existing(s, index, segment_id, "assign_region");
   EditRecord r;
   std::map<std::uint16_t, std::int64_t> taken;
   const Box3 b = clipped_bounds(region, s.labels.size());
@@ -337,9 +395,9 @@ EditRecord assign_region(Segmentation& s, const Region& region, std::uint16_t se
   return r;
 }
 
-EditRecord remove_region(Segmentation& s, const Region& region, std::uint16_t segment_id) {
+EditRecord remove_region_from(Segmentation& s, const SegmentIndex* index, const Region& region, std::uint16_t segment_id) {
   check_region_grid(s, region, "remove_region");
-  const Segment& seg = existing(s, segment_id, "remove_region");
+  const Segment& seg = existing(s, index, segment_id, "remove_region");
   EditRecord r;
   const Box3 b = clipped_bounds(region, s.labels.size());
   if (!b.empty()) {
@@ -362,11 +420,10 @@ EditRecord remove_region(Segmentation& s, const Region& region, std::uint16_t se
   return r;
 }
 
-EditRecord delete_segment(Segmentation& s, std::uint16_t segment_id) {
-  const Segment& seg = existing(s, segment_id, "delete_segment");
-  const std::uint16_t grandparent = seg.parent;
+EditRecord delete_segment_of(Segmentation& s, SegmentIndex* index, std::uint16_t segment_id) {
+  const Segment gone = existing(s, index, segment_id, "delete_segment");
   EditRecord r;
-  r.description = "delete segment " + in_quotes(seg.name);
+  r.description = "delete segment " + in_quotes(gone.name);
   r.changes_table = true;
   r.table_before = s.segments;
 
@@ -381,10 +438,66 @@ EditRecord delete_segment(Segmentation& s, std::uint16_t segment_id) {
 
   std::erase_if(s.segments, [&](const Segment& x) { return x.id == segment_id; });
   for (Segment& x : s.segments)
-    if (x.parent == segment_id) x.parent = grandparent;
+    if (x.parent == segment_id) x.parent = gone.parent;
+  if (index) index->erased(gone, s.segments);
   r.table_after = s.segments;
   r.description += " (" + std::to_string(r.voxels_changed) + " voxels)";
   return r;
+}
+
+}  // namespace
+
+std::uint16_t add_segment(Segmentation& s, std::string name, std::optional<Rgba> colour, int interest_label) {
+  return add_segment_to(s, nullptr, std::move(name), colour, interest_label);
+}
+EditRecord set_interest_label(Segmentation& s, std::uint16_t id, int interest_label) {
+  return set_interest_label_of(s, nullptr, id, interest_label);
+}
+EditRecord set_colour(Segmentation& s, std::uint16_t id, const Rgba& colour) { return set_colour_of(s, nullptr, id, colour); }
+EditRecord set_name(Segmentation& s, std::uint16_t id, std::string name) { return set_name_of(s, nullptr, id, std::move(name)); }
+EditRecord set_parent(Segmentation& s, std::uint16_t id, std::uint16_t parent) { return set_parent_of(s, nullptr, id, parent); }
+EditRecord assign_region(Segmentation& s, const Region& region, std::uint16_t segment_id) {
+  return assign_region_to(s, nullptr, region, segment_id);
+}
+EditRecord remove_region(Segmentation& s, const Region& region, std::uint16_t segment_id) {
+  return remove_region_from(s, nullptr, region, segment_id);
+}
+EditRecord delete_segment(Segmentation& s, std::uint16_t segment_id) { return delete_segment_of(s, nullptr, segment_id); }
+
+std::uint16_t add_segment(Segmentation& s, SegmentIndex& index, std::string name, std::optional<Rgba> colour, int interest_label) {
+  return add_segment_to(s, usable(index), std::move(name), colour, interest_label);
+}
+EditRecord set_interest_label(Segmentation& s, SegmentIndex& index, std::uint16_t id, int interest_label) {
+  return set_interest_label_of(s, usable(index), id, interest_label);
+}
+EditRecord set_colour(Segmentation& s, SegmentIndex& index, std::uint16_t id, const Rgba& colour) {
+  return set_colour_of(s, usable(index), id, colour);
+}
+EditRecord set_name(Segmentation& s, SegmentIndex& index, std::uint16_t id, std::string name) {
+  return set_name_of(s, usable(index), id, std::move(name));
+}
+EditRecord set_parent(Segmentation& s, SegmentIndex& index, std::uint16_t id, std::uint16_t parent) {
+  return set_parent_of(s, usable(index), id, parent);
+}
+EditRecord assign_region(Segmentation& s, const SegmentIndex& index, const Region& region, std::uint16_t segment_id) {
+  return assign_region_to(s, usable(index), region, segment_id);
+}
+EditRecord remove_region(Segmentation& s, const SegmentIndex& index, const Region& region, std::uint16_t segment_id) {
+  return remove_region_from(s, usable(index), region, segment_id);
+}
+EditRecord delete_segment(Segmentation& s, SegmentIndex& index, std::uint16_t segment_id) {
+  return delete_segment_of(s, usable(index), segment_id);
+}
+
+void set_label_count(Segmentation& s, int label_count) {
+  if (label_count < 1 || label_count > kMaxLabelCount)
+    throw InputError({}, "label_count", "must lie in 1.." + std::to_string(kMaxLabelCount) + ", found " + std::to_string(label_count));
+  for (const Segment& seg : s.segments)
+    if (seg.interest_label > label_count)
+      throw InputError({}, "label_count",
+                       "segment " + in_quotes(seg.name) + " has interest label " + std::to_string(seg.interest_label) +
+                           ", above the new count " + std::to_string(label_count));
+  s.label_count = label_count;
 }
 
 EditRecord table_edit(std::vector<Segment> before, const Segmentation& after, std::string description) {
@@ -393,6 +506,18 @@ EditRecord table_edit(std::vector<Segment> before, const Segmentation& after, st
   r.changes_table = true;
   r.table_before = std::move(before);
   r.table_after = after.segments;
+  return r;
+}
+
+EditRecord table_append_edit(const Segmentation& after, std::size_t first, std::string description) {
+  if (first > after.segments.size())
+    throw Error("table_append_edit: the table holds " + std::to_string(after.segments.size()) + " segments, not " +
+                std::to_string(first) + " or more");
+  EditRecord r;
+  r.description = std::move(description);
+  r.changes_table = true;
+  r.table_at = first;
+  r.table_after.assign(after.segments.begin() + static_cast<std::ptrdiff_t>(first), after.segments.end());
   return r;
 }
 

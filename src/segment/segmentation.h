@@ -47,7 +47,8 @@ struct Segmentation {
   int label_count = kDefaultLabelCount;  // interest labels run 1..label_count
 };
 
-struct EditRecord;  // edit_history.h (included at the end of this file)
+struct EditRecord;    // edit_history.h (included at the end of this file)
+class SegmentIndex;  // segment_index.h: lookups by id and name in O(1), for loops over many segments
 
 // An empty segmentation (all voxels 0, no segments) on the volume's grid and geometry.
 Segmentation make_segmentation(const Volume& volume);
@@ -60,10 +61,15 @@ void check_matches(const Segmentation& segmentation, const Volume& volume, const
 // Checks every invariant: ids unique in 1..65535, names unique and valid, colours finite in [0, 1], interest
 // labels in 1..label_count, parents exist without cycles, every nonzero voxel names a segment, geometry
 // finite with positive spacing and a non-singular direction. Throws InputError naming `file` and the
-// segment ("segments[2].interest_label").
+// segment ("segments[2].interest_label"). O(segments + voxels).
 void check_segmentation(const Segmentation& segmentation, const std::filesystem::path& file);
 
-// Lookup; nullptr when absent.
+// For each segment of the table, in its order: does walking up from it through the parents reach a loop
+// (the segment lies on a loop of parents or below one)? A parent that names no segment ends the walk; with
+// repeated ids the first segment holding the id is its parent. O(segments).
+std::vector<bool> parent_loops(const std::vector<Segment>& segments);
+
+// Lookup; nullptr when absent. Each scans the table: in a loop, look up in a SegmentIndex instead.
 const Segment* find_segment(const Segmentation& segmentation, std::uint16_t id);
 Segment* find_segment(Segmentation& segmentation, std::uint16_t id);
 const Segment* find_segment_by_name(const Segmentation& segmentation, const std::string& name);
@@ -75,18 +81,20 @@ Rgba default_colour(std::uint16_t id);
 
 // `wanted` if no segment has that name, else `wanted (2)`, `wanted (3)`, ... (for files with repeated names).
 std::string unique_segment_name(const Segmentation& segmentation, const std::string& wanted);
+std::string unique_segment_name(const SegmentIndex& index, const std::string& wanted);  // the table's index
 
 // Throws InputError (field "name") unless `name` is non-empty and holds no control characters.
 void check_segment_name(const std::string& name, const std::filesystem::path& file, const std::string& field);
 
 // Adds a segment with the lowest free id and returns that id. Throws InputError (no file; field "name",
 // "colour" or "interest_label") for an empty, invalid or taken name, a colour component outside [0, 1]
-// or not finite, or a label outside 1..label_count; Error when all 65535 ids are taken. To undo it, keep
-// the table from before and push table_edit(before, segmentation).
+// or not finite, or a label outside 1..label_count, and (field "id") when all 65535 ids are taken (the labels
+// are 16-bit). To undo it, push table_append_edit(segmentation, the table's size before).
 std::uint16_t add_segment(Segmentation& segmentation, std::string name, std::optional<Rgba> colour = std::nullopt,
                           int interest_label = kDefaultInterestLabel);
 
-// Table edits; each validates like add_segment (InputError; Error for an unknown id) and returns the record.
+// Table edits; each validates like add_segment (InputError; Error for an unknown id) and returns the record,
+// which holds the changed segment only (EditRecord::table_at).
 EditRecord set_interest_label(Segmentation& segmentation, std::uint16_t id, int interest_label);
 EditRecord set_colour(Segmentation& segmentation, std::uint16_t id, const Rgba& colour);
 EditRecord set_name(Segmentation& segmentation, std::uint16_t id, std::string name);
@@ -105,11 +113,28 @@ EditRecord assign_region(Segmentation& segmentation, const Region& region, std::
 // The region's voxels that belong to `segment_id` become 0. Only the region's bounds are visited.
 EditRecord remove_region(Segmentation& segmentation, const Region& region, std::uint16_t segment_id);
 
-// Removes the segment: its voxels become 0 and its children take its parent. Visits every voxel.
+// Removes the segment: its voxels become 0 and its children take its parent. Visits every voxel; the record
+// holds the whole table before and after.
 EditRecord delete_segment(Segmentation& segmentation, std::uint16_t segment_id);
+
+// The same edits looking segments up in `index` (which must describe segmentation.segments, and is kept up to
+// date) instead of scanning the table: O(1) per edit but for delete_segment's voxels and table, and
+// set_parent's walk up from the new parent when the segment has children. Same checks, errors and records.
+std::uint16_t add_segment(Segmentation& segmentation, SegmentIndex& index, std::string name,
+                          std::optional<Rgba> colour = std::nullopt, int interest_label = kDefaultInterestLabel);
+EditRecord set_interest_label(Segmentation& segmentation, SegmentIndex& index, std::uint16_t id, int interest_label);
+EditRecord set_colour(Segmentation& segmentation, SegmentIndex& index, std::uint16_t id, const Rgba& colour);
+EditRecord set_name(Segmentation& segmentation, SegmentIndex& index, std::uint16_t id, std::string name);
+EditRecord set_parent(Segmentation& segmentation, SegmentIndex& index, std::uint16_t id, std::uint16_t parent);
+EditRecord assign_region(Segmentation& segmentation, const SegmentIndex& index, const Region& region, std::uint16_t segment_id);
+EditRecord remove_region(Segmentation& segmentation, const SegmentIndex& index, const Region& region, std::uint16_t segment_id);
+EditRecord delete_segment(Segmentation& segmentation, SegmentIndex& index, std::uint16_t segment_id);
 
 // A record of a table change (add_segment, or several changes at once): the table before and now.
 EditRecord table_edit(std::vector<Segment> before, const Segmentation& after, std::string description);
+// A record of segments appended at positions `first`.. of the table (add_segment, then edits of the new
+// segments only): O(appended segments), where table_edit copies the whole table twice.
+EditRecord table_append_edit(const Segmentation& after, std::size_t first, std::string description);
 
 // Voxels per segment id: every segment in the table (0 if empty) and any id found in the labels.
 std::map<std::uint16_t, std::int64_t> segment_voxel_counts(const Segmentation& segmentation);

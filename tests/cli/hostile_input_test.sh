@@ -117,6 +117,20 @@ measure info huge.nrrd
 check "a 7.5 GB raw NRRD of 2 bytes exits 2" rc_is 2
 check "the refusal says truncated" err_has "truncated"
 check "the refusal costs under 100 MB" below "$rss" 100000
+for enc in ascii hex bzip2 gzip "raw\nline skip: 1"; do
+  printf "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 26369 28264 1\nencoding: $enc\n\n0 1 2" >short.nrrd
+  measure info short.nrrd
+  check "a 745 MB $enc NRRD of 5 bytes exits 2" rc_is 2
+  check "the $enc refusal costs under 100 MB" below "$rss" 100000
+done
+printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 26369 28264 1\nencoding: ascii\ndata file: empty.txt\n' >detached.nhdr
+: >empty.txt
+measure info detached.nhdr
+check "a detached empty data file declaring 745 MB exits 2" rc_is 2
+check "the detached refusal costs under 100 MB" below "$rss" 100000
+printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: raw\nline skip: 1\ndata file: empty.txt\n' >skip.nhdr
+run info skip.nhdr
+check "a line skip over an empty data file exits 2" rc_is 2
 printf 'NRRD0004\ntype: short\ndimension: 3\nsizes: 100000 100000 100\nencoding: raw\nendian: little\n\n' >sparse.nrrd
 truncate -s 6G sparse.nrrd
 measure info sparse.nrrd

@@ -117,7 +117,10 @@ TEST_CASE("NRRD rejects data that do not match the header", "[nrrd][bad-input]")
   require_rejected(write_file(dir, "long.nrrd", kGood + "\n" + std::string(17, '\0')), "sizes", "17");
   require_rejected(write_file(dir, "ascii_short.nrrd",
                               "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n1 2 3\n"),
-                   "encoding", "3 values");
+                   "sizes", "too few");  // refused from the file size, before the samples are allocated
+  require_rejected(write_file(dir, "ascii_short_spaced.nrrd",
+                              "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n1   2   3   4   \n"),
+                   "encoding", "4 values");  // long enough to be decoded, still short of values
   require_rejected(write_file(dir, "ascii_range.nrrd",
                               "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n1 2 3 4 5 6 7 300\n"),
                    "encoding", "fit");
