@@ -1,11 +1,14 @@
 # libFuzzer targets, one per reader (clang only): configure with
 #   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 -DSIV_BUILD_FUZZ=ON
-# and run tools/fuzz.sh build-fuzz SECONDS. Seed inputs live in fuzz/corpus/<reader>/.
+# and run tools/fuzz.sh build-fuzz SECONDS. Seed inputs live in fuzz/corpus/<reader>/; those the readers'
+# own sample files do not give are written by make_fuzz_seeds (not built by default).
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "SIV_BUILD_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
 endif()
-foreach(reader nrrd nifti metaimage slices)
+foreach(reader nrrd nifti metaimage slices seg_nrrd itksnap_labels json raw nrrd_header_length)
   add_executable(fuzz_${reader} fuzz_${reader}.cpp)
   target_link_libraries(fuzz_${reader} PRIVATE siv_core siv_warnings)
   target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)
 endforeach()
+add_executable(make_fuzz_seeds EXCLUDE_FROM_ALL make_fuzz_seeds.cpp)
+target_link_libraries(make_fuzz_seeds PRIVATE siv_core siv_warnings)

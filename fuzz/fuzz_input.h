@@ -40,6 +40,27 @@ inline ReadOptions fuzz_read_options() {
   return o;
 }
 
+// The CLI's default limit (8 GiB) whatever SIV_MAX_VOLUME_BYTES says, for the targets that look for
+// allocations sized from a header before the bytes behind it are counted: tools/fuzz.sh runs those under
+// -malloc_limit_mb, so such an allocation is a finding even though this limit allows it.
+inline ReadOptions large_read_options() {
+  ReadOptions o;
+  o.max_volume_bytes = std::uint64_t{8} << 30;
+  return o;
+}
+
+// Runs `f`; true if it returned, false if it threw a siv::Error (bad input, reported as such). Any other
+// exception escapes, and libFuzzer reports it.
+template <class F>
+bool returns_or_throws_error(F&& f) {
+  try {
+    f();
+    return true;
+  } catch (const siv::Error&) {
+    return false;
+  }
+}
+
 // Runs `read` and swallows the typed errors a reader is meant to throw on bad input.
 template <class Read>
 void expect_volume_or_error(Read&& read) {

@@ -1,19 +1,29 @@
 #!/usr/bin/env bash
 # Runs every libFuzzer target for a bounded time from its seed corpus (fuzz/corpus/<reader>).
-# Usage: tools/fuzz.sh BUILD_DIR SECONDS_EACH. Exits non-zero if any target crashes; the crashing input
-# is kept in BUILD_DIR/fuzz-artifacts/.
+# Usage: tools/fuzz.sh BUILD_DIR [SECONDS_EACH [READER...]] (default 30 s; all readers, or the ones named,
+# e.g. "raw json"). Exits non-zero if any target crashes; the crashing input is kept in BUILD_DIR/fuzz-artifacts/.
+# The length-before-allocation targets (raw, nrrd_header_length) read with an 8 GiB limit but take inputs
+# of at most 4 KB under a 512 MB malloc limit, so allocating for declared sizes before counting the bytes
+# is a finding; the others take up to 64 KB under libFuzzer's usual 2 GB.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=$1
 seconds=${2:-30}
+shift $(($# < 2 ? $# : 2))
+readers=("$@")
+[ ${#readers[@]} -gt 0 ] || readers=(nrrd nifti metaimage slices seg_nrrd itksnap_labels json raw nrrd_header_length)
 mkdir -p "$build/fuzz-artifacts"
 status=0
-for reader in nrrd nifti metaimage slices; do
+for reader in "${readers[@]}"; do
+  case $reader in
+    raw | nrrd_header_length) limits=(-max_len=4096 -malloc_limit_mb=512 -rss_limit_mb=1024) ;;
+    *) limits=(-max_len=65536 -rss_limit_mb=2048) ;;
+  esac
   work=$(mktemp -d)
   cp -r "fuzz/corpus/$reader/." "$work/"
   echo "fuzz_$reader: ${seconds}s"
   if ! UBSAN_OPTIONS=halt_on_error=1 ASAN_OPTIONS=detect_leaks=1 \
-    "$build/fuzz/fuzz_$reader" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 -seed=1 \
+    "$build/fuzz/fuzz_$reader" -max_total_time="$seconds" "${limits[@]}" -seed=1 \
       -artifact_prefix="$build/fuzz-artifacts/${reader}-" -print_final_stats=1 "$work" >"$build/fuzz_$reader.log" 2>&1; then
     echo "fuzz_$reader FAILED; see $build/fuzz_$reader.log"
     tail -30 "$build/fuzz_$reader.log"

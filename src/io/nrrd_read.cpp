@@ -208,8 +208,15 @@ const char* encoding_word(NrrdEncoding e) {
 void check_nrrd_data_length(const NrrdHeader& h, const std::filesystem::path& path, std::uint64_t total) {
   // Each data source against its share of the samples, from the file sizes alone.
   const std::uint64_t n = h.data_files.empty() ? 1 : h.data_files.size();
-  if (n == 0 || total % n != 0) return;  // the decoder names the uneven split
-  const std::uint64_t share = total / n;
+  std::uint64_t share = total / n;
+  if (h.data_subdimension > 0) {  // each file holds the first data_subdimension axes
+    share = scalar_size(h.type);
+    for (int a = 0; a < h.data_subdimension && a < static_cast<int>(h.sizes.size()); ++a)
+      share *= static_cast<std::uint64_t>(h.sizes[static_cast<std::size_t>(a)]);
+  }
+  if (share * n != total)
+    throw InputError(path, "data file",
+                     std::to_string(n) + " data files cannot hold " + std::to_string(total) + " bytes in equal parts");
   const std::uint64_t skip_lines_bytes = h.line_skip > 0 ? static_cast<std::uint64_t>(h.line_skip) : 0;
   auto check = [&](const std::filesystem::path& file, std::uint64_t offset) {
     std::error_code ec;
