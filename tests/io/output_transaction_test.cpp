@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -207,6 +208,36 @@ TEST_CASE("a symbolic link loop as output is named as such", "[output_transactio
   fs::create_symlink("a", dir / "b");
   siv::OutputTransaction tx(true);
   CHECK(has(input_error_of([&] { tx.add_output(dir / "a", "-o"); }), "loop of symbolic links"));
+}
+
+// A full disk, simulated by a file size limit in a child process (writes past it fail with EFBIG): the first
+// output is written, the second fails, and neither is published nor left as a temporary.
+TEST_CASE("a full disk part-way through the outputs publishes none of them", "[output_transaction]") {
+  const fs::path dir = siv::test::scratch_dir("tx_full_disk");
+  put(dir / "old.png", "old");
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const struct rlimit limit {4096, 4096};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    int code = 1;
+    try {
+      siv::OutputTransaction tx(true);
+      siv::write_file_atomic(dir / "old.png", bytes_of(std::string(1000, 'p')));
+      siv::write_file_atomic(dir / "big.pdf", bytes_of(std::string(100000, 'd')));
+      tx.commit();
+    } catch (const siv::IoError&) {
+      code = 0;  // the expected failure
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(text_of(dir / "old.png") == "old");
+  CHECK(siv::test::list_dir(dir) == std::vector<std::string>{"old.png"});
 }
 
 // A signal while the work goes on removes the temporaries and publishes nothing; a signal during the
