@@ -72,7 +72,7 @@ RenderInputs load_render_inputs(const InputArgs& a) {
 
   const VolumeReadParams read_params = make_read_params(a.input);
   RenderInputs in{seg_path, read_volume(volume_path, read_params), {}, std::move(style), {}};
-  in.segmentation = read_segmentation_file(seg_path, in.volume);
+  in.segmentation = read_segmentation_file(seg_path, in.volume, read_params.options);
   const Volume& volume = in.volume;
   const Segmentation& seg = in.segmentation;
 

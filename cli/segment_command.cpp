@@ -166,7 +166,7 @@ int run_segment(CLI::App& cmd, const SegmentArgs& a) {
   Segmentation seg = make_segmentation(volume);
   if (!a.start.empty()) {
     // Continue from an existing segmentation: it must lie on the volume's grid.
-    seg = read_segmentation_file(a.start, volume);
+    seg = read_segmentation_file(a.start, volume, make_read_params(a.input).options);
   }
   set_label_count(seg, a.label_count);
 

@@ -11,7 +11,8 @@
 
 namespace siv {
 
-Segmentation read_segmentation_file(const std::filesystem::path& path, const Volume& volume) {
+Segmentation read_segmentation_file(const std::filesystem::path& path, const Volume& volume,
+                                    const ReadOptions& options) {
   std::string name = path.string();
   std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   const bool is_nrrd = name.size() >= 5 && name.compare(name.size() - 5, 5, ".nrrd") == 0;
@@ -25,10 +26,10 @@ Segmentation read_segmentation_file(const std::filesystem::path& path, const Vol
   Segmentation seg;
   if (is_nrrd) {
     SegNrrdReadReport report;
-    seg = read_seg_nrrd(path, {}, &report, &volume);
+    seg = read_seg_nrrd(path, options, &report, &volume);
     if (report.is_plain_labelmap && beside) seg = describe_labelmap(std::move(seg), path, beside);
   } else {
-    seg = read_labelmap(path, beside);
+    seg = read_labelmap(path, beside, options);
   }
   return place_on_volume_grid(seg, volume, path);
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "segment/segmentation.h"
+#include "io/read_options.h"
 #include "volume/volume.h"
 
 namespace siv {
@@ -18,6 +19,8 @@ namespace siv {
 //   there is one; without, one segment per value (interest label 3).
 // Then place_on_volume_grid. What reading changed is reported through warn(). Throws InputError / IoError
 // naming the file for a bad or mismatched file.
-Segmentation read_segmentation_file(const std::filesystem::path& path, const Volume& volume);
+// `options` holds the memory limit (--max-memory) the samples are checked against before they are read.
+Segmentation read_segmentation_file(const std::filesystem::path& path, const Volume& volume,
+                                    const ReadOptions& options = {});
 
 }  // namespace siv
