@@ -180,14 +180,15 @@ namespace {
 
 // The fewest encoded bytes that can hold `bytes` bytes of samples: raw 1:1, hex 2:1, ascii one digit and one
 // separator a value, gzip at most 1032-fold (deflate's longest match a bit), bzip2 at most about 46 MB a
-// block (900 kB after its run-length stage, runs of 255 in 5 bytes) of at least 10 bytes.
+// block (900 kB after its run-length stage, runs of 255 in 5 bytes) of at least 25 bytes, and 14 bytes of
+// stream header and trailer (bzip2 -9 of zeros: 45 MB in 50 bytes, 147 MB in 145, 500 MB in 370).
 std::uint64_t fewest_encoded_bytes(NrrdEncoding e, std::uint64_t bytes, std::size_t sample_size) {
   switch (e) {
     case NrrdEncoding::Raw: return bytes;
     case NrrdEncoding::Hex: return 2 * bytes;
     case NrrdEncoding::Ascii: return bytes == 0 ? 0 : 2 * (bytes / sample_size) - 1;
     case NrrdEncoding::Gzip: return bytes / 1032;
-    case NrrdEncoding::Bzip2: return (bytes + 45'899'999) / 45'900'000 * 10;
+    case NrrdEncoding::Bzip2: return bytes == 0 ? 0 : 14 + (bytes + 45'899'999) / 45'900'000 * 25;
   }
   return 0;
 }
@@ -220,7 +221,9 @@ void check_nrrd_data_length(const NrrdHeader& h, const std::filesystem::path& pa
   const std::uint64_t skip_lines_bytes = h.line_skip > 0 ? static_cast<std::uint64_t>(h.line_skip) : 0;
   auto check = [&](const std::filesystem::path& file, std::uint64_t offset) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) return;  // a pipe or device (or missing): the decoder says
+    if (!std::filesystem::exists(file, ec))
+      throw InputError(path, "data file", "the data file " + file.string() + " does not exist");
+    if (!std::filesystem::is_regular_file(file, ec)) return;  // a pipe or device: the decoder counts
     const std::uint64_t size = std::filesystem::file_size(file, ec);
     if (ec) return;
     const std::uint64_t data = size > offset ? size - offset : 0;
