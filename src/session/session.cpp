@@ -224,7 +224,12 @@ std::string to_string(const Operation& op) { return operation_json(op).dump(); }
 
 void check_operation(const Operation& op, const std::filesystem::path& file, const std::string& where) {
   // The writer's view of the reader's rules: write the operation's JSON and read it back.
-  const std::string text = operation_json(op).dump();
+  std::string text;
+  try {
+    text = operation_json(op).dump();
+  } catch (const json::type_error&) {  // nlohmann refuses strings that are not UTF-8
+    throw InputError(file, where, "a segment name is not valid UTF-8 text, which a JSON session cannot hold");
+  }
   read_operation(Reader{{file}}, json::parse(text), where);
 }
 
@@ -291,7 +296,12 @@ std::string session_json_text(const Session& s, const std::filesystem::path& fol
   for (const Operation& op : s.operations) j["operations"].push_back(operation_json(op));
   j["camera"] = s.camera.is_null() ? ordered_json() : ordered_json::parse(s.camera.dump());
   j["style"] = s.style.is_null() ? ordered_json() : ordered_json::parse(s.style.dump());
-  return j.dump(2) + "\n";
+  try {
+    return j.dump(2) + "\n";
+  } catch (const ordered_json::type_error&) {  // a path that is not UTF-8: legal on Linux, not in JSON
+    throw InputError("", "volume", "the volume's or segmentation's path is not valid UTF-8 text, which a JSON "
+                                       "session cannot hold; rename the file");
+  }
 }
 
 void write_session(const Session& s, const std::filesystem::path& path) {
@@ -301,7 +311,11 @@ void write_session(const Session& s, const std::filesystem::path& path) {
   if (!s.style.is_null() && !s.style.is_object() && !s.style.is_string())
     throw InputError(path, "style", "must be an object, a preset's name or null");
   std::vector<std::byte> bytes;
-  append_text(bytes, session_json_text(s, path.parent_path()));
+  try {
+    append_text(bytes, session_json_text(s, path.parent_path()));
+  } catch (const InputError& e) {
+    throw InputError(path, e.field(), e.message());
+  }
   write_file_atomic(path, bytes);
 }
 

@@ -222,5 +222,14 @@ EOF
 run render --session elsewhere/s.json --size 64 -o rel.png -q
 check "a session's relative style is found beside the session" rc_is 0
 
+# ---- Names JSON cannot hold (fuzz_cli findings) ---------------------------------------------------------
+run segment ct.nrrd --segment $'\xb0' --range 300,3100 --grow 64,128,54 -o u1.seg.nrrd --session u1.json
+check "a segment name that is not UTF-8 is refused, not an internal error" rc_is 2
+check "the refusal says UTF-8" err_has "UTF-8"
+check "nothing is written for the name" test ! -e u1.seg.nrrd
+run segment ct.nrrd --segment s --range 300,3100 --grow 64,128,54 -o $'\xb0'.seg.nrrd --session u2.json
+check "a path that is not UTF-8 in a session is refused" rc_is 2
+check "nothing is written for the path" test ! -e u2.json
+
 echo "cli hostile input: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
