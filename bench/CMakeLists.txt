@@ -63,3 +63,8 @@ target_link_libraries(siv_hatching_bench PRIVATE siv_core siv_warnings benchmark
 # 2048^2 with 20, 100 and 500 planes; prints the ratios.
 add_executable(siv_copperplate_bench copperplate_bench.cpp)
 target_link_libraries(siv_copperplate_bench PRIVATE siv_core siv_warnings benchmark::benchmark)
+
+# Segment tables and operation lists that grow (issue 16): 4000 / 16000 / 65535 segment creates and .seg.nrrd
+# writes and reads, 100k / 200k / 400k replayed and session-read edits; prints each one's ratio to linear.
+add_executable(siv_segment_table_bench segment_table_bench.cpp)
+target_link_libraries(siv_segment_table_bench PRIVATE siv_core siv_warnings benchmark::benchmark)

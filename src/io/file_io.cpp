@@ -97,13 +97,17 @@ std::string read_file_start(const std::filesystem::path& path, std::size_t max_b
 }
 
 std::string read_header_text(const std::filesystem::path& path, std::size_t max_bytes, const std::string& field) {
-  return read_file_start(path, max_bytes, field, [](std::string_view text) -> std::size_t {
+  // The text before `from` holds no blank line: each chunk is scanned once (scanning all the text read so far
+  // after each 16 KiB was quadratic, 2.5 s for the 20 MB header of 65535 segments).
+  std::size_t from = 0;
+  return read_file_start(path, max_bytes, field, [&from](std::string_view text) -> std::size_t {
     // The first blank line ends the header.
-    for (std::size_t i = text.find('\n'); i != std::string_view::npos; i = text.find('\n', i + 1)) {
+    for (std::size_t i = text.find('\n', from); i != std::string_view::npos; i = text.find('\n', i + 1)) {
       std::size_t j = i + 1;
       if (j < text.size() && text[j] == '\r') ++j;
       if (j < text.size() && text[j] == '\n') return j + 1;
     }
+    from = text.size() < 2 ? 0 : text.size() - 2;  // a "\n\r" at the end may go on with "\n"
     return std::string::npos;
   });
 }

@@ -13,6 +13,7 @@
 #include "io/file_io.h"
 #include "io/text_fields.h"
 #include "io/volume_io.h"
+#include "segment/segment_index.h"
 
 namespace siv {
 namespace {
@@ -271,6 +272,7 @@ Segmentation describe_labelmap(Segmentation labelmap, const std::filesystem::pat
 
   // The described labels
   std::map<std::uint16_t, int> line_of;  // for error messages about parents
+  SegmentIndex table;                    // of out.segments: the names and ids taken so far
   if (description_path) {
     const std::filesystem::path& file = *description_path;
     const ItksnapDescription d = parse_itksnap_description(read_text_file(file), file);
@@ -295,7 +297,7 @@ Segmentation describe_labelmap(Segmentation labelmap, const std::filesystem::pat
       seg.id = l.index;
       const std::string wanted = l.name.empty() ? "Label " + std::to_string(l.index) : l.name;
       check_segment_name(wanted, file, "label " + std::to_string(l.index));
-      seg.name = unique_segment_name(out, wanted);
+      seg.name = unique_segment_name(table, wanted);
       if (seg.name != wanted)
         report.warnings.push_back("label " + std::to_string(l.index) + ": the name \"" + wanted + "\" is taken; renamed \"" + seg.name + "\"");
       seg.colour_rgba = {static_cast<float>(l.rgb[0]) / 255.0f, static_cast<float>(l.rgb[1]) / 255.0f,
@@ -306,15 +308,13 @@ Segmentation describe_labelmap(Segmentation labelmap, const std::filesystem::pat
         line_of[l.index] = it->second->line;
       }
       out.segments.push_back(std::move(seg));
+      table.appended(out.segments.back(), out.segments.size() - 1);
     }
-    for (const Segment& seg : out.segments) {
-      std::uint16_t p = seg.parent;
-      for (std::size_t steps = 0; p != 0; ++steps) {
-        if (p == seg.id || steps > out.segments.size())
-          throw InputError(file, "line " + std::to_string(line_of[seg.id]), "the parents make segment " + std::to_string(seg.id) + " its own ancestor");
-        p = find_segment(out, p)->parent;
-      }
-    }
+    const std::vector<bool> loops = parent_loops(out.segments);  // one walk for all, not one per segment
+    for (std::size_t i = 0; i < out.segments.size(); ++i)
+      if (loops[i])
+        throw InputError(file, "line " + std::to_string(line_of[out.segments[i].id]),
+                         "the parents make segment " + std::to_string(out.segments[i].id) + " its own ancestor");
   }
 
   // Values the description does not name
@@ -322,12 +322,13 @@ Segmentation describe_labelmap(Segmentation labelmap, const std::filesystem::pat
   for (const std::uint16_t x : out.labels.data()) ++counts[x];
   std::int64_t undescribed = 0;
   for (std::size_t value = 1; value < counts.size(); ++value) {
-    if (!counts[value] || find_segment(out, static_cast<std::uint16_t>(value))) continue;
+    if (!counts[value] || table.position(static_cast<std::uint16_t>(value)) >= 0) continue;
     Segment seg;
     seg.id = static_cast<std::uint16_t>(value);
-    seg.name = unique_segment_name(out, "Segment_" + std::to_string(value));
+    seg.name = unique_segment_name(table, "Segment_" + std::to_string(value));
     seg.colour_rgba = default_colour(seg.id);
     out.segments.push_back(std::move(seg));
+    table.appended(out.segments.back(), out.segments.size() - 1);
     ++undescribed;
   }
   if (undescribed && description_path)

@@ -87,45 +87,77 @@ const json& JsonReader::array(const json& v, const std::string& path) const {
   return v;
 }
 
-json parse_json_strict(const std::string& text, const std::filesystem::path& file) {
+namespace {
+
+// The first pass of parse_json_strict: a SAX handler that builds nothing and follows the key path, refusing
+// repeated keys. (nlohmann's parse with a callback is quadratic in the length of an array of objects: after
+// each object it scans the enclosing array for a discarded element, json_sax_dom_callback_parser::end_object;
+// 200k operations took 17 s.)
+struct StrictKeys {
   struct Frame {
     bool is_object = false;
     std::set<std::string> keys;
     std::string key;
     long index = -1;
   };
+  const std::filesystem::path& file;
   std::vector<Frame> frames;
-  auto path_of = [&]() {
+
+  std::string path_of() const {
     std::string p;
     for (const Frame& f : frames) {
       if (f.is_object) p += (p.empty() ? "" : ".") + f.key;
       else p += "[" + std::to_string(f.index) + "]";
     }
     return p;
-  };
-  const json::parser_callback_t callback = [&](int, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        if (!frames.empty() && !frames.back().is_object) ++frames.back().index;
-        frames.push_back({event == json::parse_event_t::object_start, {}, {}, -1});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames.pop_back();
-        break;
-      case json::parse_event_t::key: {
-        Frame& f = frames.back();
-        f.key = parsed.get<std::string>();
-        if (!f.keys.insert(f.key).second) throw InputError(file, path_of(), "key repeated");
-        break;
-      }
-      case json::parse_event_t::value:
-        if (!frames.empty() && !frames.back().is_object) ++frames.back().index;
-        break;
-    }
+  }
+  // A scalar value: counts as an element of an enclosing array once read.
+  bool value() {
+    if (!frames.empty() && !frames.back().is_object) ++frames.back().index;
     return true;
-  };
+  }
+  bool start(bool is_object) {
+    if (!frames.empty() && !frames.back().is_object) ++frames.back().index;
+    frames.push_back({is_object, {}, {}, -1});
+    return true;
+  }
+  bool null() { return value(); }
+  bool boolean(bool) { return value(); }
+  bool number_integer(json::number_integer_t) { return value(); }
+  bool number_unsigned(json::number_unsigned_t) { return value(); }
+  bool number_float(json::number_float_t, const json::string_t&) { return value(); }
+  bool string(json::string_t&) { return value(); }
+  bool binary(json::binary_t&) { return value(); }
+  bool start_object(std::size_t) { return start(true); }
+  bool start_array(std::size_t) { return start(false); }
+  bool end_object() {
+    frames.pop_back();
+    return true;
+  }
+  bool end_array() {
+    frames.pop_back();
+    return true;
+  }
+  bool key(json::string_t& k) {
+    Frame& f = frames.back();
+    f.key = k;
+    if (!f.keys.insert(f.key).second) throw InputError(file, path_of(), "key repeated");
+    return true;
+  }
+  // As nlohmann's own DOM parsers do: throw the error as its type.
+  [[noreturn]] bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
+    switch (e.id / 100) {
+      case 1: throw *static_cast<const json::parse_error*>(&e);
+      case 4: throw *static_cast<const json::out_of_range*>(&e);
+      default: throw *static_cast<const json::other_error*>(&e);
+    }
+  }
+};
+
+}  // namespace
+
+json parse_json_strict(const std::string& text, const std::filesystem::path& file) {
+  StrictKeys strict{file, {}};
   // nlohmann's messages read "[json.exception.parse_error.101] parse error at line L, column C: ...".
   const auto message = [](const json::exception& e) {
     std::string what = e.what();
@@ -133,10 +165,11 @@ json parse_json_strict(const std::string& text, const std::filesystem::path& fil
     return what;
   };
   try {
-    return json::parse(text, callback);
+    json::sax_parse(text, &strict);
+    return json::parse(text);  // known good now; the plain parser is linear
   } catch (const json::out_of_range& e) {
     // A number too large for a double (1e999): the parser stops at the value of the key seen last.
-    throw InputError(file, path_of(), "must be a finite number (" + message(e) + ")");
+    throw InputError(file, strict.path_of(), "must be a finite number (" + message(e) + ")");
   } catch (const json::exception& e) {
     throw InputError(file, "", "not valid JSON: " + message(e));
   }

@@ -208,6 +208,7 @@ NrrdHeader parse_nrrd_header(std::string_view text, const std::filesystem::path&
 
   // Read "field: value" and "key:=value" lines up to a blank line or the end of the text.
   std::set<std::string> seen;
+  std::set<std::string> keys;  // of key_values: a set, not a scan (65535 segments write 590k keys)
   std::vector<std::pair<std::string, std::string>> fields;  // canonical name, value
   std::vector<std::string> list_files;
   bool in_list = false, ended_by_blank = false;
@@ -231,8 +232,7 @@ NrrdHeader parse_nrrd_header(std::string_view text, const std::filesystem::path&
     const std::size_t colon = line.find(": ");
     if (kv != std::string_view::npos && (colon == std::string_view::npos || kv < colon)) {
       std::string key(line.substr(0, kv));
-      for (const auto& [k, v] : h.key_values)
-        if (k == key) throw InputError(file, key, "key/value pair repeated");
+      if (!keys.insert(key).second) throw InputError(file, key, "key/value pair repeated");
       h.key_values.emplace_back(key, std::string(line.substr(kv + 2)));
       continue;
     }

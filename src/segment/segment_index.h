@@ -1,7 +1,7 @@
 // An index of a segment table by id and by name, with its free ids and each segment's child count, so that
 // loops over many segments or operations find a segment in O(1) instead of scanning the table (issue 16:
-// replaying 65,535 creates scanned the table per create, 4.5 min; with the index, bench/segment_table_bench).
-// Header-only: each method is a few lines.
+// replaying 65535 creates scanned and copied the table per create, 4.5 min to over 15 min on 2 cores; through
+// the index 21 ms, bench/segment_table_bench). Header-only: each method is a few lines.
 #pragma once
 
 #include <array>

@@ -34,8 +34,8 @@ void apply_operation(const Operation& op, const Volume& volume, Segmentation& se
                      const std::filesystem::path& file, const std::string& where);
 
 // Applies every operation in order; errors name `file` and "operations[i]". Finds segments through one
-// SegmentIndex for the whole list, so a list costs O(operations) but for the grows' and deletes' voxels (a
-// call of apply_operation per operation scans the table each time).
+// SegmentIndex for the whole list, so a list costs O(operations) but for the grows' and deletes' voxels and
+// set_parent's walk up a hierarchy (a call of apply_operation per operation scans the table each time).
 void apply_operations(const std::vector<Operation>& ops, const Volume& volume, Segmentation& segmentation,
                       ReplayContext& context, const std::filesystem::path& file);
 

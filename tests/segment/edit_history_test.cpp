@@ -203,3 +203,49 @@ TEST_CASE("Undo refuses labels that were changed behind the history's back", "[h
   CHECK(s.labels == tampered.labels);  // nothing changed
   CHECK(h.can_undo());
 }
+
+TEST_CASE("A table edit records the segments it changed, and undo and redo restore the whole table", "[history]") {
+  Segmentation s = empty_segmentation({4, 4, 4});
+  for (int i = 0; i < 50; ++i) add_segment(s, "s" + std::to_string(i));
+  const std::vector<Segment> start = s.segments;
+  EditHistory h;
+  const EditRecord label = set_interest_label(s, 20, 5);
+  CHECK(label.table_at == 19);
+  CHECK(label.table_before.size() == 1);
+  CHECK(label.table_after.size() == 1);
+  h.push(label);
+  h.push(set_name(s, 7, "seven"));
+  h.push(set_parent(s, 50, 1));
+  const std::size_t size = s.segments.size();
+  add_segment(s, "new");
+  add_segment(s, "newer");
+  set_parent(s, 52, 51);
+  const EditRecord appended = table_append_edit(s, size, "create two");
+  CHECK(appended.table_at == 50);
+  CHECK(appended.table_before.empty());
+  CHECK(appended.table_after.size() == 2);
+  h.push(appended);
+  h.push(delete_segment(s, 3));
+  const std::vector<Segment> end = s.segments;
+  while (h.undo(s)) {
+  }
+  CHECK(s.segments == start);
+  while (h.redo(s)) {
+  }
+  CHECK(s.segments == end);
+  CHECK_THROWS_AS(table_append_edit(s, s.segments.size() + 1, "x"), Error);
+}
+
+TEST_CASE("Undo refuses a segment table that was changed behind the history's back", "[history]") {
+  Segmentation s = empty_segmentation({4, 4, 4});
+  for (const char* name : {"a", "b", "c"}) add_segment(s, name);
+  EditHistory h;
+  h.push(set_interest_label(s, 2, 4));
+  s.segments[1].name = "renamed";  // not through the history
+  const std::vector<Segment> tampered = s.segments;
+  CHECK_THROWS_WITH(h.undo(s), Catch::Contains("segment table"));
+  CHECK(s.segments == tampered);  // nothing changed
+  CHECK(h.can_undo());
+  s.segments.resize(1);  // the record's segment is gone
+  CHECK_THROWS_AS(h.undo(s), Error);
+}

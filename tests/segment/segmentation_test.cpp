@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/rng.h"
+#include "segment/segment_index.h"
 #include "segment/segmentation.h"
 #include "support/test_volumes.h"
 
@@ -354,4 +356,222 @@ TEST_CASE("unique_segment_name appends a number to taken names", "[segmentation]
   CHECK(unique_segment_name(s, "bone") == "bone (2)");
   add_segment(s, "bone (2)");
   CHECK(unique_segment_name(s, "bone") == "bone (3)");
+}
+
+TEST_CASE("unique_segment_name through an index gives the names the scan gives", "[segmentation]") {
+  Segmentation s = make_segmentation(make_volume({2, 2, 2}));
+  SegmentIndex index(s.segments);
+  for (const char* name : {"bone", "bone (2)", "skin", "bone (4)"}) add_segment(s, index, name);
+  for (const char* wanted : {"bone", "skin", "fat", "bone (2)", "bone (4)"})
+    CHECK(unique_segment_name(index, wanted) == unique_segment_name(s, wanted));
+  CHECK(unique_segment_name(index, "bone") == "bone (3)");
+}
+
+namespace {
+
+// Runs `edit`; returns its record, or "error: " and the message as the record's description.
+template <class F>
+EditRecord outcome(F&& edit) {
+  try {
+    return edit();
+  } catch (const InputError& e) {
+    EditRecord r;
+    r.description = std::string("input error: ") + e.what();
+    return r;
+  } catch (const Error& e) {
+    EditRecord r;
+    r.description = std::string("error: ") + e.what();
+    return r;
+  }
+}
+
+void check_same_record(const EditRecord& a, const EditRecord& b) {
+  CHECK(a.description == b.description);
+  CHECK(a.changes_table == b.changes_table);
+  CHECK(a.table_at == b.table_at);
+  CHECK(a.table_before == b.table_before);
+  CHECK(a.table_after == b.table_after);
+  CHECK(a.runs == b.runs);
+  CHECK(a.voxels_changed == b.voxels_changed);
+  CHECK(a.taken_from == b.taken_from);
+}
+
+}  // namespace
+
+TEST_CASE("The edits through a SegmentIndex do what the scanning edits do, and the index stays true", "[segmentation]") {
+  // Random edits from a pool of names and ids small enough that taken names, unknown ids, loops of parents
+  // and reused ids all happen; the scanning edits are the reference.
+  const Size3 size{6, 5, 4};
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    Pcg32 rng = derive_stream(seed, 0x5e9);
+    const auto pick = [&](std::uint32_t n) { return rng.next_u32() % n; };
+    Segmentation plain = make_segmentation(make_volume(size));
+    Segmentation indexed = plain;
+    SegmentIndex index(indexed.segments);
+    for (int step = 0; step < 1500; ++step) {
+      const std::string name = "s" + std::to_string(pick(24));
+      const auto id = static_cast<std::uint16_t>(pick(30));
+      const auto other = static_cast<std::uint16_t>(pick(30));
+      const std::uint32_t kind = pick(8);
+      EditRecord a, b;
+      if (kind <= 2) {
+        const auto add = [&](Segmentation& s, SegmentIndex* ix) {
+          return outcome([&] {
+            EditRecord r;
+            r.description = std::to_string(ix ? add_segment(s, *ix, name) : add_segment(s, name));
+            return r;
+          });
+        };
+        a = add(plain, nullptr);
+        b = add(indexed, &index);
+      } else if (kind == 3 && pick(2)) {
+        a = outcome([&] { return set_name(plain, id, name); });
+        b = outcome([&] { return set_name(indexed, index, id, name); });
+      } else if (kind == 3) {
+        const int label = static_cast<int>(pick(7));
+        a = outcome([&] { return set_interest_label(plain, id, label); });
+        b = outcome([&] { return set_interest_label(indexed, index, id, label); });
+      } else if (kind == 4) {
+        const Rgba c{0.5f, 0.25f, static_cast<float>(pick(3)) * 0.75f, 1};
+        a = outcome([&] { return set_colour(plain, id, c); });
+        b = outcome([&] { return set_colour(indexed, index, id, c); });
+      } else if (kind == 5) {
+        const std::uint16_t parent = pick(4) == 0 ? 0 : other;
+        a = outcome([&] { return set_parent(plain, id, parent); });
+        b = outcome([&] { return set_parent(indexed, index, id, parent); });
+      } else if (kind == 6) {
+        const Region region = sphere_region(size, {pick(6) * 1.0, pick(5) * 1.0, pick(4) * 1.0}, 2.5);
+        a = outcome([&] { return assign_region(plain, region, id); });
+        b = outcome([&] { return assign_region(indexed, index, region, id); });
+      } else {
+        a = outcome([&] { return delete_segment(plain, id); });
+        b = outcome([&] { return delete_segment(indexed, index, id); });
+      }
+      INFO("seed " << seed << " step " << step << " kind " << kind << ": " << a.description);
+      check_same_record(a, b);
+      REQUIRE(plain.segments == indexed.segments);
+      REQUIRE(plain.labels.data().size() == indexed.labels.data().size());
+      CHECK(std::equal(plain.labels.data().begin(), plain.labels.data().end(), indexed.labels.data().begin()));
+      // The index answers as the scans do.
+      REQUIRE(index.is_exact());
+      for (std::uint16_t i = 0; i < 32; ++i) {
+        const Segment* seg = find_segment(plain, i);
+        CHECK(index.position(i) == (seg ? seg - plain.segments.data() : -1));
+        std::uint32_t children = 0;
+        for (const Segment& x : plain.segments) children += x.parent == i;
+        if (i != 0) CHECK(index.child_count(i) == children);
+      }
+      for (int n = 0; n < 24; ++n) {
+        const Segment* seg = find_segment_by_name(plain, "s" + std::to_string(n));
+        CHECK(index.position("s" + std::to_string(n)) == (seg ? seg - plain.segments.data() : -1));
+      }
+      std::uint16_t free_id = 1;
+      while (find_segment(plain, free_id)) ++free_id;
+      CHECK(index.lowest_free_id() == free_id);
+    }
+  }
+}
+
+TEST_CASE("Region edits through a SegmentIndex change the voxels as the scanning edits do", "[segmentation]") {
+  const Size3 size{9, 7, 5};
+  Segmentation plain = make_segmentation(make_volume(size));
+  for (const char* name : {"a", "b", "c"}) add_segment(plain, name);
+  Segmentation indexed = plain;
+  const SegmentIndex index(indexed.segments);
+  Pcg32 rng = derive_stream(7, 0x4e6);
+  for (int step = 0; step < 60; ++step) {
+    const Region region = sphere_region(size, {rng.uniform(0, 9), rng.uniform(0, 7), rng.uniform(0, 5)}, rng.uniform(1, 4));
+    const auto id = static_cast<std::uint16_t>(rng.next_u32() % 5);  // 0 and 4 are no segment's
+    const bool add = rng.next_u32() % 2 == 0;
+    const EditRecord a = outcome([&] { return add ? assign_region(plain, region, id) : remove_region(plain, region, id); });
+    const EditRecord b =
+        outcome([&] { return add ? assign_region(indexed, index, region, id) : remove_region(indexed, index, region, id); });
+    check_same_record(a, b);
+    CHECK(std::equal(plain.labels.data().begin(), plain.labels.data().end(), indexed.labels.data().begin()));
+  }
+}
+
+TEST_CASE("A SegmentIndex of a table with repeated names or ids or a loop is not used", "[segmentation]") {
+  Segmentation s = make_segmentation(make_volume({2, 2, 2}));
+  const std::uint16_t a = add_segment(s, "a");
+  add_segment(s, "b");
+  CHECK(SegmentIndex(s.segments).is_exact());
+  Segmentation twice = s;
+  twice.segments[1].name = "a";
+  CHECK_FALSE(SegmentIndex(twice.segments).is_exact());
+  twice = s;
+  twice.segments[1].id = a;
+  CHECK_FALSE(SegmentIndex(twice.segments).is_exact());
+  twice = s;
+  twice.segments[0].parent = 2;
+  twice.segments[1].parent = 1;
+  SegmentIndex loop(twice.segments);
+  CHECK_FALSE(loop.is_exact());
+  // The edits then scan the table, as the plain ones do (here: the existing loop is refused as one).
+  Segmentation plain = twice;
+  CHECK_THROWS_AS(set_parent(plain, 1, 2), InputError);
+  CHECK_THROWS_AS(set_parent(twice, loop, 1, 2), InputError);
+}
+
+TEST_CASE("parent_loops marks the segments on a loop of parents and those below one", "[segmentation]") {
+  // Against the walk check_segmentation used to make per segment (at most one step per segment).
+  Pcg32 rng = derive_stream(3, 0x100b);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<Segment> segs(1 + rng.next_u32() % 12);
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      segs[i].id = static_cast<std::uint16_t>(i + 1);
+      segs[i].parent = static_cast<std::uint16_t>(rng.next_u32() % (segs.size() + 3));  // some name no segment
+    }
+    const std::vector<bool> loops = parent_loops(segs);
+    REQUIRE(loops.size() == segs.size());
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      bool expect = false;
+      std::uint16_t p = segs[i].parent;
+      for (std::size_t steps = 0; p != 0; ++steps) {
+        if (p == segs[i].id || steps > segs.size()) {
+          expect = true;
+          break;
+        }
+        if (p > segs.size()) break;
+        p = segs[p - 1].parent;
+      }
+      CHECK(loops[i] == expect);
+    }
+  }
+  // A chain of 65535 is walked in linear time (the walk per segment took 65535^2 / 2 steps).
+  std::vector<Segment> chain(65535);
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    chain[i].id = static_cast<std::uint16_t>(i + 1);
+    chain[i].parent = static_cast<std::uint16_t>(i);  // 0 for the first
+  }
+  const std::vector<bool> none = parent_loops(chain);
+  CHECK(std::find(none.begin(), none.end(), true) == none.end());
+  chain[0].parent = 65535;
+  const std::vector<bool> all = parent_loops(chain);
+  CHECK(std::find(all.begin(), all.end(), false) == all.end());
+}
+
+TEST_CASE("A segmentation holds 65535 segments, and one more is an InputError naming the field", "[segmentation]") {
+  Segmentation s = make_segmentation(make_volume({2, 2, 2}));
+  SegmentIndex index(s.segments);
+  for (std::uint32_t i = 1; i <= 65535; ++i) REQUIRE(add_segment(s, index, "s" + std::to_string(i)) == i);
+  CHECK(index.lowest_free_id() == 0);
+  const auto field_of = [](auto&& f) {
+    try {
+      f();
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return std::string("(no error)");
+  };
+  CHECK(field_of([&] { add_segment(s, index, "one more"); }) == "id");
+  CHECK(field_of([&] { add_segment(s, "one more"); }) == "id");
+  CHECK_THROWS_WITH(add_segment(s, "one more"), Catch::Contains("at most 65535 segments"));
+  // A freed id is the lowest free one and is taken next.
+  delete_segment(s, index, 300);
+  CHECK(index.lowest_free_id() == 300);
+  CHECK(index.position("s301") == 299);
+  CHECK(add_segment(s, index, "again") == 300);
+  CHECK(index.position("again") == 65534);
+  CHECK_NOTHROW(check_segmentation(s, "f"));
 }
