@@ -182,6 +182,17 @@ std::vector<std::string> expand_pattern(const std::vector<std::string_view>& wor
 
 }  // namespace
 
+std::string_view nrrd_encoding_name(NrrdEncoding e) {
+  switch (e) {
+    case NrrdEncoding::Raw: return "raw";
+    case NrrdEncoding::Gzip: return "gzip";
+    case NrrdEncoding::Bzip2: return "bzip2";
+    case NrrdEncoding::Ascii: return "ascii";
+    case NrrdEncoding::Hex: return "hex";
+  }
+  return "raw";
+}
+
 std::string_view nrrd_type_name(ScalarType type) {
   switch (type) {
     case ScalarType::U8: return "uchar";

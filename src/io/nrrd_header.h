@@ -46,6 +46,7 @@ NrrdHeader parse_nrrd_header(std::string_view text, const std::filesystem::path&
 
 // NRRD's name of a scalar type ("uchar", "short", "float", ...).
 std::string_view nrrd_type_name(ScalarType type);
+std::string_view nrrd_encoding_name(NrrdEncoding encoding);  // as the header writes it: "raw", "gzip", ...
 
 // Before the samples are allocated: throws InputError naming the data file and "sizes" when the data (the
 // attached part of `file`, or each detached data file) are too short to hold `total_bytes` of samples in the

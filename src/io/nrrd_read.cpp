@@ -193,17 +193,6 @@ std::uint64_t fewest_encoded_bytes(NrrdEncoding e, std::uint64_t bytes, std::siz
   return 0;
 }
 
-const char* encoding_word(NrrdEncoding e) {
-  switch (e) {
-    case NrrdEncoding::Raw: return "raw";
-    case NrrdEncoding::Gzip: return "gzip";
-    case NrrdEncoding::Bzip2: return "bzip2";
-    case NrrdEncoding::Ascii: return "ascii";
-    case NrrdEncoding::Hex: return "hex";
-  }
-  return "?";
-}
-
 }  // namespace
 
 void check_nrrd_data_length(const NrrdHeader& h, const std::filesystem::path& path, std::uint64_t total) {
@@ -243,7 +232,7 @@ void check_nrrd_data_length(const NrrdHeader& h, const std::filesystem::path& pa
     if (data < fewest)
       throw InputError(file, "sizes",
                        "the data hold " + std::to_string(data) + " bytes, too few for the " + std::to_string(share) +
-                           " bytes of samples the header declares in " + std::string(encoding_word(h.encoding)) +
+                           " bytes of samples the header declares in " + std::string(nrrd_encoding_name(h.encoding)) +
                            " encoding" +
                            (h.line_skip > 0 ? " after a line skip of " + std::to_string(h.line_skip) + " lines" : std::string()) +
                            " (at least " + std::to_string(fewest) + " are needed; truncated file?)");

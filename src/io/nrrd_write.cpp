@@ -22,17 +22,6 @@ std::string vector_text(const Eigen::Vector3d& v) {
   return "(" + number(v.x()) + "," + number(v.y()) + "," + number(v.z()) + ")";
 }
 
-std::string_view encoding_name(NrrdEncoding e) {
-  switch (e) {
-    case NrrdEncoding::Raw: return "raw";
-    case NrrdEncoding::Gzip: return "gzip";
-    case NrrdEncoding::Bzip2: return "bzip2";
-    case NrrdEncoding::Ascii: return "ascii";
-    case NrrdEncoding::Hex: return "hex";
-  }
-  return "raw";
-}
-
 std::string_view data_suffix(NrrdEncoding e) {
   switch (e) {
     case NrrdEncoding::Raw: return ".raw";
@@ -109,7 +98,7 @@ void write_nrrd(const Volume& volume, const std::filesystem::path& path, const N
             vector_text(axes.col(2)) + "\n";
   header += "kinds: domain domain domain\n";
   if (scalar_size(volume.type()) > 1 && options.encoding != NrrdEncoding::Ascii) header += "endian: little\n";
-  header += "encoding: " + std::string(encoding_name(options.encoding)) + "\n";
+  header += "encoding: " + std::string(nrrd_encoding_name(options.encoding)) + "\n";
   header += "space origin: " + vector_text(volume.origin_mm) + "\n";
   if (!volume.unit.empty()) {
     if (volume.unit.find('\n') != std::string::npos) throw InputError(path, "sample units", "must not contain a line break");

@@ -119,7 +119,7 @@ std::vector<std::int64_t> histogram(const Volume& v, const ValueRange& range, in
   visit_voxels(v, [&](const auto& a) {
     for (const auto s : a.data()) {
       const double d = static_cast<double>(s);
-      if (!(d >= range.min && d <= range.max) || !std::isfinite(d)) continue;
+      if (!(d >= range.min && d <= range.max)) continue;  // NaN and the infinities too (the range is finite)
       // The bin as a double first, clamped before the cast. Halves where max - min overflows (doubles
       // spanning more than the double range).
       const double n = static_cast<double>(counts.size());
