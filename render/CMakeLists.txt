@@ -1,5 +1,6 @@
 # render/: turns a Drawing into PNG, PDF, SVG, PS and EPS through Cairo; sees nothing but the Drawing.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf cairo-svg cairo-ps cairo-png)
+pkg_check_modules(QPDF REQUIRED IMPORTED_TARGET libqpdf)  # PDF layers and DeviceGray (pdf_format.cpp)
 
 add_library(siv_render STATIC
   render.cpp
@@ -14,4 +15,4 @@ add_library(siv_render STATIC
   eps_format.cpp
 )
 target_include_directories(siv_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(siv_render PUBLIC siv_core PkgConfig::CAIRO PRIVATE siv_warnings PNG::PNG)
+target_link_libraries(siv_render PUBLIC siv_core PkgConfig::CAIRO PRIVATE siv_warnings PNG::PNG PkgConfig::QPDF)

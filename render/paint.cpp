@@ -62,6 +62,9 @@ void add_outline(cairo_t* cr, const OutlinePath& path) {
     switch (op.kind) {
       case PathOp::Kind::MoveTo: cairo_move_to(cr, op.p.x(), op.p.y()); break;
       case PathOp::Kind::LineTo: cairo_line_to(cr, op.p.x(), op.p.y()); break;
+      case PathOp::Kind::CurveTo:
+        cairo_curve_to(cr, op.c1.x(), op.c1.y(), op.c2.x(), op.c2.y(), op.p.x(), op.p.y());
+        break;
       case PathOp::Kind::Arc: cairo_arc(cr, op.p.x(), op.p.y(), op.radius, op.a0, op.a1); break;
       case PathOp::Kind::Close: cairo_close_path(cr); break;
     }
@@ -104,7 +107,7 @@ void paint_stroke(const Stroke& stroke, const Affine2& pt_from_image, const Rend
     } else {
       batch.begin(Batcher::Mode::Fill, pieces[j].level, 0);
       OutlinePath outline;
-      append_outline(flatten(sub, tol), tol, outline);
+      append_stroke_outline(sub, tol, outline);
       add_outline(cr, outline);
     }
   }

@@ -28,6 +28,8 @@ struct RenderOptions {
   // by one grey level from one painting (pixman rounds through each band's matrix), so files whose bytes are
   // compared (goldens, exports checked against `siv render`) keep 1; previews use more.
   int raster_threads = 1;
+  // Document information (PDF Title and Subject, PostScript %%Title); empty: none.
+  std::string title, subject;
 
   // The flattening tolerance in pt: flatten_px device pixels at max_print_dpi.
   double tolerance_pt() const { return flatten_px * 72.0 / max_print_dpi; }

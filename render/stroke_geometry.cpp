@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 namespace siv::render {
 namespace {
@@ -107,6 +108,218 @@ void append_capsule(const Vec2& c1, double r1, const Vec2& c2, double r2, Outlin
   out.arc(c2, r2, phi - alpha, phi + alpha);
   out.line_to(c1 + r1 * unit_at(phi + alpha));
   out.arc(c1, r1, phi + alpha, phi - alpha + 2 * kPi);
+  out.close();
+}
+
+// ---- The Bézier outline of a varying-width chain (append_stroke_outline) ----
+
+constexpr double kMaxSlope = 0.9;          // |dr/ds| above this: the next disc nearly contains this one
+constexpr double kMaxJointTurn = kPi / 3;  // sharper joints end the run with caps
+constexpr int kMaxFitDepth = 6;            // at most 64 cubics per side of a segment, then the polygon
+
+Vec2 point_at(const CubicSegment& c, double t) {
+  const double u = 1 - t;
+  return u * u * u * c.p0 + 3 * u * u * t * c.p1 + 3 * u * t * t * c.p2 + t * t * t * c.p3;
+}
+
+Vec2 derivative_at(const CubicSegment& c, double t) {
+  const double u = 1 - t;
+  return 3 * (u * u * (c.p1 - c.p0) + 2 * u * t * (c.p2 - c.p1) + t * t * (c.p3 - c.p2));
+}
+
+// A cubic piece of a side of the outline (a straight line when `line`).
+struct Bez {
+  Vec2 a{0, 0}, b{0, 0}, c{0, 0}, d{0, 0};
+  bool line = false;
+  Vec2 at(double t) const {
+    const double u = 1 - t;
+    return u * u * u * a + 3 * u * u * t * b + 3 * u * t * t * c + t * t * t * d;
+  }
+  Vec2 d1(double t) const {
+    const double u = 1 - t;
+    return 3 * (u * u * (b - a) + 2 * u * t * (c - b) + t * t * (d - c));
+  }
+  Vec2 d2(double t) const { return 6 * ((1 - t) * (c - 2 * b + a) + t * (d - 2 * c + b)); }
+  Bez part(double t0, double t1) const {  // the piece [t0, t1] (de Casteljau twice)
+    auto split_right = [](const Bez& z, double t) {
+      const Vec2 ab = lerp(z.a, z.b, t), bc = lerp(z.b, z.c, t), cd = lerp(z.c, z.d, t);
+      const Vec2 abc = lerp(ab, bc, t), bcd = lerp(bc, cd, t);
+      return Bez{lerp(abc, bcd, t), bcd, cd, z.d, z.line};
+    };
+    auto split_left = [](const Bez& z, double t) {
+      const Vec2 ab = lerp(z.a, z.b, t), bc = lerp(z.b, z.c, t), cd = lerp(z.c, z.d, t);
+      const Vec2 abc = lerp(ab, bc, t), bcd = lerp(bc, cd, t);
+      return Bez{z.a, ab, abc, lerp(abc, bcd, t), z.line};
+    };
+    Bez out = t0 > 0 ? split_right(*this, t0) : *this;
+    if (t1 < 1) out = split_left(out, t0 < 1 ? (t1 - t0) / (1 - t0) : 1);
+    return out;
+  }
+};
+
+// The point of the brush envelope on `side` (-1: p - r N, the side drawn forward; +1: p + r N) at t, where
+// N is the tangent turned by +90 degrees: p + r (-k T + side sqrt(1 - k^2) N), k = dr/ds. False where the
+// curve stops (no tangent) or the width changes nearly as fast as the length (no envelope).
+bool envelope_point(const CubicSegment& c, double t, int side, Vec2& out) {
+  const Vec2 d = derivative_at(c, t);
+  const double speed = d.norm();
+  if (!(speed > 1e-9)) return false;
+  const Vec2 T = d / speed, N(-T.y(), T.x());
+  const double k = (c.r1 - c.r0) / speed;
+  if (!(std::abs(k) <= kMaxSlope)) return false;
+  const double r = c.r0 + t * (c.r1 - c.r0);
+  out = point_at(c, t) + r * (-k * T + side * std::sqrt(1 - k * k) * N);
+  return true;
+}
+
+bool envelope_derivative(const CubicSegment& c, double t, int side, Vec2& out) {
+  constexpr double h = 1e-6;
+  Vec2 a, b;
+  if (!envelope_point(c, t - h, side, a) || !envelope_point(c, t + h, side, b)) return false;
+  out = (b - a) / (2 * h);
+  return true;
+}
+
+// The distance from q to the cubic, by Newton's method from parameter tau.
+double distance_near(const Bez& z, const Vec2& q, double tau) {
+  for (int it = 0; it < 5; ++it) {
+    const Vec2 e = z.at(tau) - q, d1 = z.d1(tau), d2 = z.d2(tau);
+    const double f = e.dot(d1), df = d1.squaredNorm() + e.dot(d2);
+    if (!(df > 1e-18)) break;
+    tau = std::clamp(tau - f / df, 0.0, 1.0);
+  }
+  return (z.at(tau) - q).norm();
+}
+
+// Hermite cubics through the envelope of side `side` over [ta, tb], split until each is within tol of the
+// envelope and the envelope moves forward with the curve (no fold). False if it folds or will not fit.
+bool fit_side(const CubicSegment& c, int side, double ta, double tb, double tol, int depth, std::vector<Bez>& out) {
+  Vec2 p0, p3, d0, d3;
+  if (!envelope_point(c, ta, side, p0) || !envelope_point(c, tb, side, p3) ||
+      !envelope_derivative(c, ta, side, d0) || !envelope_derivative(c, tb, side, d3))
+    return false;
+  if (!(d0.dot(derivative_at(c, ta)) > 0) || !(d3.dot(derivative_at(c, tb)) > 0)) return false;
+  const double h = tb - ta;
+  const Bez z{p0, p0 + d0 * (h / 3), p3 - d3 * (h / 3), p3, c.is_line};
+  if (c.is_line) {  // a straight segment with linear width: its envelope is straight
+    out.push_back(z);
+    return true;
+  }
+  constexpr int kSamples = 8;
+  double worst = 0;
+  for (int i = 1; i < kSamples; ++i) {
+    const double t = ta + h * i / kSamples;
+    Vec2 q, dq;
+    if (!envelope_point(c, t, side, q) || !envelope_derivative(c, t, side, dq)) return false;
+    if (!(dq.dot(derivative_at(c, t)) > 0)) return false;
+    worst = std::max(worst, distance_near(z, q, static_cast<double>(i) / kSamples));
+  }
+  if (worst <= tol) {
+    out.push_back(z);
+    return true;
+  }
+  if (depth >= kMaxFitDepth) return false;
+  const double tm = 0.5 * (ta + tb);
+  return fit_side(c, side, ta, tm, tol, depth + 1, out) && fit_side(c, side, tm, tb, tol, depth + 1, out);
+}
+
+// An element of a side of a run, in the direction of travel along the stroke: a cubic, or an arc of the
+// joint's circle from angle a0 to a1.
+struct SideElement {
+  bool arc = false;
+  Bez z;
+  Vec2 centre{0, 0};
+  double radius = 0, a0 = 0, a1 = 0;
+  Vec2 start() const { return arc ? Vec2(centre + radius * unit_at(a0)) : z.a; }
+  Vec2 end() const { return arc ? Vec2(centre + radius * unit_at(a1)) : z.d; }
+};
+
+double wrap_angle(double a) {  // into (-pi, pi]
+  while (a > kPi) a -= 2 * kPi;
+  while (a <= -kPi) a += 2 * kPi;
+  return a;
+}
+
+// Where two cubics cross near z1's end and z2's start: Newton's method on z1(u) = z2(v) from (1, 0).
+bool crossing(const Bez& z1, const Bez& z2, double& u, double& v) {
+  u = 1, v = 0;
+  for (int it = 0; it < 30; ++it) {
+    const Vec2 f = z1.at(u) - z2.at(v);
+    if (f.norm() < 1e-10) return u > 1e-9 && u <= 1 && v >= 0 && v < 1 - 1e-9;
+    const Vec2 a = z1.d1(u), b = -z2.d1(v);
+    const double det = a.x() * b.y() - a.y() * b.x();
+    if (!(std::abs(det) > 1e-18)) return false;
+    // Solve [a b] (du, dv) = -f
+    const double du = (-f.x() * b.y() + f.y() * b.x()) / det;
+    const double dv = (-a.x() * f.y() + a.y() * f.x()) / det;
+    u = std::clamp(u + du, -0.5, 1.5);
+    v = std::clamp(v + dv, -0.5, 1.5);
+  }
+  return false;
+}
+
+struct Run {
+  std::vector<SideElement> right, left;  // both in the direction of travel
+  Vec2 start_centre{0, 0}, end_centre{0, 0};
+  double start_r = 0, end_r = 0;
+};
+
+// Joins the sides of the next segment onto one side of the run at a joint (centre, r). `outer_when_positive`
+// tells which turn of the offset direction leaves a gap on this side. False when the inner sides do not cross
+// where expected (the run must end here).
+bool join_side(std::vector<SideElement>& side, std::vector<Bez> next, const Vec2& centre, double r, int sign) {
+  const Vec2 a = side.back().end(), b = next.front().a;
+  if ((a - b).norm() > 1e-9) {
+    const double ea = heading(a - centre), eb = heading(b - centre);
+    const double delta = wrap_angle(eb - ea);
+    if (sign * delta > 0) {  // the outer side: turn on the joint's circle
+      SideElement arc;
+      arc.arc = true;
+      arc.centre = centre;
+      arc.radius = r;
+      arc.a0 = ea;
+      arc.a1 = ea + delta;
+      side.push_back(arc);
+    } else {  // the inner side: trim both where they cross
+      if (side.back().arc) return false;
+      double u = 1, v = 0;
+      if (!crossing(side.back().z, next.front(), u, v)) return false;
+      side.back().z = side.back().z.part(0, u);
+      next.front() = next.front().part(v, 1);
+      next.front().a = side.back().z.d;  // exactly continuous
+    }
+  }
+  for (const Bez& z : next) side.push_back({false, z, {0, 0}, 0, 0, 0});
+  return true;
+}
+
+void emit_run(const Run& run, OutlinePath& out) {
+  out.move_to(run.right.front().start());
+  for (const SideElement& e : run.right) {
+    if (e.arc)
+      out.arc(e.centre, e.radius, e.a0, e.a1);
+    else if (e.z.line)
+      out.line_to(e.z.d);
+    else
+      out.curve_to(e.z.b, e.z.c, e.z.d);
+  }
+  auto cap = [&](const Vec2& centre, double r, const Vec2& from, const Vec2& to) {
+    const double a0 = heading(from - centre);
+    double a1 = heading(to - centre);
+    while (a1 <= a0) a1 += 2 * kPi;
+    out.arc(centre, r, a0, a1);
+  };
+  cap(run.end_centre, run.end_r, run.right.back().end(), run.left.back().end());
+  for (std::size_t i = run.left.size(); i-- > 0;) {
+    const SideElement& e = run.left[i];
+    if (e.arc)
+      out.arc(e.centre, e.radius, e.a1, e.a0);
+    else if (e.z.line)
+      out.line_to(e.z.a);
+    else
+      out.curve_to(e.z.c, e.z.b, e.z.a);
+  }
+  cap(run.start_centre, run.start_r, run.left.front().start(), run.right.front().start());
   out.close();
 }
 
@@ -297,6 +510,50 @@ void append_outline(std::span<const FlatVertex> line, double tolerance_pt, Outli
     out.close();
     i = b;
   }
+}
+
+}  // namespace siv::render
+
+namespace siv::render {
+
+void append_stroke_outline(std::span<const CubicSegment> chain, double tolerance_pt, OutlinePath& out) {
+  const double tol = std::min(0.02, tolerance_pt);
+  std::optional<Run> run;
+  auto finish = [&] {
+    if (run) emit_run(*run, out);
+    run.reset();
+  };
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    const CubicSegment& c = chain[i];
+    std::vector<Bez> right, left;
+    const bool fits = fit_side(c, -1, 0, 1, tol, 0, right) && fit_side(c, +1, 0, 1, tol, 0, left);
+    if (!fits) {  // the envelope folds here: this segment's polygon outline, capped
+      finish();
+      append_outline(flatten(chain.subspan(i, 1), tolerance_pt), tolerance_pt, out);
+      continue;
+    }
+    if (run) {
+      const double turn = angle_between(derivative_at(chain[i - 1], 1), derivative_at(c, 0));
+      std::vector<SideElement> r_side = run->right, l_side = run->left;
+      if (turn <= kMaxJointTurn && join_side(r_side, right, c.p0, c.r0, +1) &&
+          join_side(l_side, left, c.p0, c.r0, -1)) {
+        run->right = std::move(r_side);
+        run->left = std::move(l_side);
+        run->end_centre = c.p3;
+        run->end_r = c.r1;
+        continue;
+      }
+      finish();
+    }
+    run.emplace();
+    for (const Bez& z : right) run->right.push_back({false, z, {0, 0}, 0, 0, 0});
+    for (const Bez& z : left) run->left.push_back({false, z, {0, 0}, 0, 0, 0});
+    run->start_centre = c.p0;
+    run->start_r = c.r0;
+    run->end_centre = c.p3;
+    run->end_r = c.r1;
+  }
+  finish();
 }
 
 }  // namespace siv::render

@@ -60,25 +60,40 @@ struct FlatVertex {
 // control-polygon flatness plus r (1 - cos(turn / 2)) stays below the tolerance.
 std::vector<FlatVertex> flatten(std::span<const CubicSegment> chain, double tolerance_pt);
 
-// A path made of lines and circular arcs (page pt). Arc: centre, radius, from angle a0 to a1 >= a0 (radians,
-// increasing angle, the direction of cairo_arc), joined to the current point by a line.
+// A path made of lines, cubic Béziers and circular arcs (page pt). Arc: centre, radius, from angle a0 to
+// a1 >= a0 (radians, increasing angle, the direction of cairo_arc), joined to the current point by a line.
+// CurveTo: controls c1, c2 and end point p.
 struct PathOp {
-  enum class Kind { MoveTo, LineTo, Arc, Close };
+  enum class Kind { MoveTo, LineTo, CurveTo, Arc, Close };
   Kind kind = Kind::MoveTo;
-  Vec2 p{0, 0};  // MoveTo/LineTo: the point; Arc: the centre
+  Vec2 p{0, 0};  // MoveTo/LineTo/CurveTo: the point; Arc: the centre
   double radius = 0, a0 = 0, a1 = 0;
+  Vec2 c1{0, 0}, c2{0, 0};
 };
 
 struct OutlinePath {
   std::vector<PathOp> ops;
   void move_to(const Vec2& p) { ops.push_back({PathOp::Kind::MoveTo, p, 0, 0, 0}); }
   void line_to(const Vec2& p) { ops.push_back({PathOp::Kind::LineTo, p, 0, 0, 0}); }
+  void curve_to(const Vec2& c1, const Vec2& c2, const Vec2& p) {
+    ops.push_back({PathOp::Kind::CurveTo, p, 0, 0, 0, c1, c2});
+  }
   void arc(const Vec2& c, double r, double a0, double a1) { ops.push_back({PathOp::Kind::Arc, c, r, a0, a1}); }
   void close() { ops.push_back({PathOp::Kind::Close, {0, 0}, 0, 0, 0}); }
 };
 
 // Appends the outline of the flattened stroke (closed subpaths, all of one orientation, for the nonzero rule).
 void append_outline(std::span<const FlatVertex> line, double tolerance_pt, OutlinePath& out);
+
+// The outline of a varying-width chain as cubic Béziers (the exact brush envelope, the union of the discs
+// of radius r(t) along the curve, within `tolerance_pt`) with exact round caps and joins. Each side of each
+// segment is the envelope p + r (-k T +- sqrt(1 - k^2) N), k = dr/ds, fitted by Hermite cubics, split until
+// within the tolerance; at a joint the outer side turns on the joint's circle and the inner sides are trimmed
+// where they cross, so consecutive segments form one closed "run" with caps only at its ends. Segments whose
+// envelope folds (a cusp, a turn tighter than the width, width changing nearly as fast as length) fall back
+// to the flattened polygon outline (append_outline) of that segment alone; its round caps keep the union
+// closed. All subpaths have the orientation of append_outline's, for the nonzero rule.
+void append_stroke_outline(std::span<const CubicSegment> chain, double tolerance_pt, OutlinePath& out);
 
 // Appends a full disc.
 void append_disc(const Vec2& centre, double r, OutlinePath& out);

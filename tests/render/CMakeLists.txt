@@ -10,6 +10,7 @@ add_executable(siv_render_tests
   seams_test.cpp
   golden_test.cpp
   shading_render_test.cpp
+  pdf_print_test.cpp
 )
 target_include_directories(siv_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(siv_render_tests PRIVATE siv_render siv_core siv_warnings Catch2::Catch2WithMain PNG::PNG)

@@ -4,6 +4,7 @@
 #include "render/stroke_geometry.h"
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -28,6 +29,14 @@ std::vector<std::vector<Vec2>> polygons(const OutlinePath& path) {
     switch (op.kind) {
       case PathOp::Kind::MoveTo: out.push_back({op.p}); break;
       case PathOp::Kind::LineTo: out.back().push_back(op.p); break;
+      case PathOp::Kind::CurveTo: {
+        const Vec2 p0 = out.back().back();
+        for (int k = 1; k <= 64; ++k) {
+          const double t = k / 64.0, u = 1 - t;
+          out.back().push_back(u * u * u * p0 + 3 * u * u * t * op.c1 + 3 * u * t * t * op.c2 + t * t * t * op.p);
+        }
+        break;
+      }
       case PathOp::Kind::Arc: {
         const int n = std::max(2, static_cast<int>(std::ceil((op.a1 - op.a0) / (kPi / 90))));
         for (int k = 0; k <= n; ++k) {
@@ -73,10 +82,21 @@ std::vector<Sample> dense_samples(const std::vector<CubicSegment>& chain) {
   return s;
 }
 
-// Checks coverage: inside at 0.9 r around the centreline, outside beyond r + tolerance + polygonisation slack.
-void check_outline(const std::vector<CubicSegment>& chain, double tol) {
+enum class Method { Polygon, Bezier };
+
+OutlinePath outline_of(const std::vector<CubicSegment>& chain, double tol, Method method) {
   OutlinePath path;
-  siv::render::append_outline(siv::render::flatten(chain, tol), tol, path);
+  if (method == Method::Polygon)
+    siv::render::append_outline(siv::render::flatten(chain, tol), tol, path);
+  else
+    siv::render::append_stroke_outline(chain, tol, path);
+  return path;
+}
+
+// Checks coverage: inside at 0.9 r around the centreline, outside beyond r + tolerance + polygonisation slack.
+void check_outline(const std::vector<CubicSegment>& chain, double tol, Method method) {
+  INFO((method == Method::Polygon ? "polygon outline" : "Bezier outline"));
+  const OutlinePath path = outline_of(chain, tol, method);
   const auto polys = polygons(path);
   const auto samples = dense_samples(chain);
   std::size_t misses = 0, spikes = 0, inside_checks = 0, outside_checks = 0;
@@ -106,6 +126,31 @@ void check_outline(const std::vector<CubicSegment>& chain, double tol) {
   CHECK(misses == 0);
   CHECK(spikes == 0);
   CHECK(outside_checks > 100);
+}
+
+void check_outline(const std::vector<CubicSegment>& chain, double tol) {
+  check_outline(chain, tol, Method::Polygon);
+  check_outline(chain, tol, Method::Bezier);
+}
+
+// The largest distance of the outline's boundary from the exact brush boundary: every sampled boundary point
+// x has min_i |x - c_i| - r_i within `bound` of zero.
+double boundary_error(const std::vector<CubicSegment>& chain, const OutlinePath& path) {
+  const auto polys = polygons(path);
+  const auto samples = dense_samples(chain);
+  double worst = 0;
+  for (const auto& poly : polys)
+    for (const Vec2& x : poly) {
+      double excess = 1e9;
+      for (const auto& s : samples) excess = std::min(excess, (x - s.c).norm() - s.r);
+      worst = std::max(worst, std::abs(excess));
+    }
+  return worst;
+}
+
+std::size_t count_ops(const OutlinePath& path, PathOp::Kind kind) {
+  return static_cast<std::size_t>(
+      std::count_if(path.ops.begin(), path.ops.end(), [&](const PathOp& op) { return op.kind == kind; }));
 }
 
 CubicSegment cubic(Vec2 a, Vec2 b, Vec2 c, Vec2 d, double r0, double r1) { return {a, b, c, d, r0, r1, 1, 1, false}; }
@@ -201,4 +246,64 @@ TEST_CASE("Stroke segments floor the width and map to page points", "[render][ge
   CHECK(chain[0].r1 == Approx(1));
   CHECK(chain[0].p3.x() == Approx(20));
   CHECK(chain[0].is_line);
+}
+
+TEST_CASE("The Bezier outline of a varying-width curve follows the exact brush within 0.02 pt", "[render][geometry]") {
+  // A gentle S in three G1 segments, width 0.6 .. 2.4 pt .. 1 pt (k = dr/ds changes at every joint).
+  const std::vector<CubicSegment> chain = {cubic({0, 0}, {10, -6}, {20, -6}, {30, 0}, 0.3, 1.2),
+                                           cubic({30, 0}, {40, 6}, {50, 6}, {60, 0}, 1.2, 0.8),
+                                           cubic({60, 0}, {70, -6}, {80, -4}, {90, 2}, 0.8, 0.5)};
+  check_outline(chain, 0.03, Method::Bezier);
+  const OutlinePath path = outline_of(chain, 0.03, Method::Bezier);
+  CHECK(boundary_error(chain, path) <= 0.02 + 0.003);  // 0.003: the brush sampled at 2000 points a segment
+  // One closed run: one subpath, caps only at its ends, cubics rather than hundreds of lines.
+  CHECK(count_ops(path, PathOp::Kind::MoveTo) == 1);
+  CHECK(count_ops(path, PathOp::Kind::LineTo) == 0);
+  const std::size_t curves = count_ops(path, PathOp::Kind::CurveTo);
+  CHECK(curves >= 6);
+  CHECK(curves <= 3 * 4);  // at most 3x the centre line's 4 nodes
+  // The polygon outline needs far more vertices for the same tolerance.
+  CHECK(count_ops(outline_of(chain, 0.03, Method::Polygon), PathOp::Kind::LineTo) > 4 * curves);
+}
+
+TEST_CASE("The Bezier outline of a polyline joins its segments with exact round joins", "[render][geometry]") {
+  std::vector<CubicSegment> chain;
+  const Vec2 pts[] = {{0, 0}, {10, 1}, {20, 0}, {30, 2}, {40, 1}};
+  for (int i = 0; i < 4; ++i)
+    chain.push_back({pts[i], pts[i] + (pts[i + 1] - pts[i]) / 3, pts[i] + 2 * (pts[i + 1] - pts[i]) / 3, pts[i + 1],
+                     0.5 + 0.3 * i, 0.8 + 0.3 * i, 1, 1, true});
+  check_outline(chain, 0.03, Method::Bezier);
+  const OutlinePath path = outline_of(chain, 0.03, Method::Bezier);
+  CHECK(boundary_error(chain, path) <= 0.02 + 0.003);
+  CHECK(count_ops(path, PathOp::Kind::MoveTo) == 1);  // one run: no caps inside
+  CHECK(count_ops(path, PathOp::Kind::CurveTo) == 0);  // straight sides, arcs at the joints
+}
+
+TEST_CASE("Consecutive shade pieces of one stroke meet without a nick", "[render][geometry]") {
+  // Two overlapping pieces as the renderer draws them (piece 0 over [0, 1.5], piece 1 over [1, 2]): together
+  // they cover exactly the brush of the whole chain, so the union's boundary is the brush's, with no notch.
+  const std::vector<CubicSegment> chain = {cubic({0, 0}, {10, -6}, {20, -6}, {30, 0}, 2.0, 0.6),
+                                           cubic({30, 0}, {40, 6}, {50, 6}, {60, 0}, 0.6, 1.6)};
+  OutlinePath both;
+  siv::render::append_stroke_outline(siv::render::sub_chain(chain, 0, 1.5), 0.03, both);
+  siv::render::append_stroke_outline(siv::render::sub_chain(chain, 1, 2), 0.03, both);
+  const auto polys = polygons(both);
+  // Points just inside the brush boundary along the whole stroke are covered, points just outside are not.
+  std::size_t misses = 0, spills = 0;
+  for (const CubicSegment& c : chain)
+    for (int k = 0; k <= 400; ++k) {
+      const double t = k / 400.0;
+      const Vec2 p = bezier_at(c, t);
+      const double u = 1 - t;
+      const Vec2 d = 3 * (u * u * (c.p1 - c.p0) + 2 * u * t * (c.p2 - c.p1) + t * t * (c.p3 - c.p2));
+      const Vec2 n = Vec2(-d.y(), d.x()).normalized();
+      const double r = c.r0 + t * (c.r1 - c.r0);
+      for (int side : {-1, 1}) {
+        if (winding(polys, p + side * (r - 0.03) * n) == 0) ++misses;
+        // Beyond r + 0.03 along the normal is outside the brush wherever dr/ds is small (here |k| < 0.1).
+        if (winding(polys, p + side * (r + 0.03) * n) != 0) ++spills;
+      }
+    }
+  CHECK(misses == 0);
+  CHECK(spills == 0);
 }
