@@ -98,8 +98,10 @@ void paint_stroke(const Stroke& stroke, const Affine2& pt_from_image, const Rend
   const std::vector<ShadePiece> pieces = shade_pieces(chain, o.shade_levels);
   const double tol = o.tolerance_pt();
   for (std::size_t j = 0; j < pieces.size(); ++j) {
-    // Piece j reaches to the end of piece j + 1, so every shade boundary lies on a piece that runs past it.
-    const double u1 = j + 1 < pieces.size() ? pieces[j + 1].u1 : pieces[j].u1;
+    // Every shade boundary must lie on a piece that runs past it, so nothing shows through the seam. A stroked
+    // piece reaches to the end of piece j + 1; a filled varying-width piece is the exact brush of its stretch
+    // with round caps (append_stroke_outline), so its end cap already backs the start of piece j + 1.
+    const double u1 = constant_width && j + 1 < pieces.size() ? pieces[j + 1].u1 : pieces[j].u1;
     const std::vector<CubicSegment> sub = sub_chain(chain, pieces[j].u0, u1);
     if (constant_width) {
       batch.begin(Batcher::Mode::Stroke, pieces[j].level, 2 * chain[0].r0);

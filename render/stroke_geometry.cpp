@@ -114,7 +114,7 @@ void append_capsule(const Vec2& c1, double r1, const Vec2& c2, double r2, Outlin
 // ---- The Bézier outline of a varying-width chain (append_stroke_outline) ----
 
 constexpr double kMaxSlope = 0.9;          // |dr/ds| above this: the next disc nearly contains this one
-constexpr double kMaxJointTurn = kPi / 3;  // sharper joints end the run with caps
+constexpr double kMaxJointTurn = 0.85 * kPi;  // sharper joints end the run with caps
 constexpr int kMaxFitDepth = 6;            // at most 64 cubics per side of a segment, then the polygon
 
 Vec2 point_at(const CubicSegment& c, double t) {
@@ -245,7 +245,12 @@ bool crossing(const Bez& z1, const Bez& z2, double& u, double& v) {
   u = 1, v = 0;
   for (int it = 0; it < 30; ++it) {
     const Vec2 f = z1.at(u) - z2.at(v);
-    if (f.norm() < 1e-10) return u > 1e-9 && u <= 1 && v >= 0 && v < 1 - 1e-9;
+    if (f.norm() < 1e-10) {
+      if (!(u > 1e-9 && u <= 1 + 1e-9 && v >= -1e-9 && v < 1 - 1e-9)) return false;
+      u = std::min(u, 1.0);
+      v = std::max(v, 0.0);
+      return true;
+    }
     const Vec2 a = z1.d1(u), b = -z2.d1(v);
     const double det = a.x() * b.y() - a.y() * b.x();
     if (!(std::abs(det) > 1e-18)) return false;
@@ -264,12 +269,18 @@ struct Run {
   double start_r = 0, end_r = 0;
 };
 
-// Joins the sides of the next segment onto one side of the run at a joint (centre, r). `outer_when_positive`
-// tells which turn of the offset direction leaves a gap on this side. False when the inner sides do not cross
-// where expected (the run must end here).
-bool join_side(std::vector<SideElement>& side, std::vector<Bez> next, const Vec2& centre, double r, int sign) {
+// Joins the sides of the next segment onto one side of the run at a joint (centre, r). `sign` tells which
+// turn of the offset direction leaves a gap on this side (+1: a positive turn). Ends closer than `snap` are
+// joined by moving the next piece's start (and its first control with it), which moves the outline by at
+// most `snap`: most joints of a fitted curve differ only by the jump of dr/ds there. False when the inner
+// sides do not cross where expected (the run must end here).
+bool join_side(std::vector<SideElement>& side, std::vector<Bez> next, const Vec2& centre, double r, int sign,
+               double snap) {
   const Vec2 a = side.back().end(), b = next.front().a;
-  if ((a - b).norm() > 1e-9) {
+  if ((a - b).norm() <= snap) {  // continuous, or within `snap` of it: move the next piece's start onto a
+    next.front().b += a - next.front().a;
+    next.front().a = a;
+  } else {
     const double ea = heading(a - centre), eb = heading(b - centre);
     const double delta = wrap_angle(eb - ea);
     if (sign * delta > 0) {  // the outer side: turn on the joint's circle
@@ -527,7 +538,7 @@ void append_stroke_outline(std::span<const CubicSegment> chain, double tolerance
     const CubicSegment& c = chain[i];
     std::vector<Bez> right, left;
     const bool fits = fit_side(c, -1, 0, 1, tol, 0, right) && fit_side(c, +1, 0, 1, tol, 0, left);
-    if (!fits) {  // the envelope folds here: this segment's polygon outline, capped
+    if (!fits) {  // the envelope folds here (a curl tighter than the width): this segment's polygon outline
       finish();
       append_outline(flatten(chain.subspan(i, 1), tolerance_pt), tolerance_pt, out);
       continue;
@@ -535,8 +546,8 @@ void append_stroke_outline(std::span<const CubicSegment> chain, double tolerance
     if (run) {
       const double turn = angle_between(derivative_at(chain[i - 1], 1), derivative_at(c, 0));
       std::vector<SideElement> r_side = run->right, l_side = run->left;
-      if (turn <= kMaxJointTurn && join_side(r_side, right, c.p0, c.r0, +1) &&
-          join_side(l_side, left, c.p0, c.r0, -1)) {
+      if (turn <= kMaxJointTurn && join_side(r_side, right, c.p0, c.r0, +1, 0.25 * tol) &&
+          join_side(l_side, left, c.p0, c.r0, -1, 0.25 * tol)) {
         run->right = std::move(r_side);
         run->left = std::move(l_side);
         run->end_centre = c.p3;
