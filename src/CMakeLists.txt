@@ -22,6 +22,7 @@ add_library(siv_core STATIC
   io/volume_io.cpp
   phantom/phantoms.cpp
   drawing/drawing.cpp
+  drawing/drawing_bounds.cpp
   drawing/drawing_dump.cpp
   drawing/layer_image.cpp
   drawing/compose.cpp
@@ -57,6 +58,8 @@ add_library(siv_core STATIC
   lines/hausdorff.cpp
   lines/bezier_fit.cpp
   lines/waviness.cpp
+  lines/line_cleanup.cpp
+  lines/curve_smoothing.cpp
 )
 target_include_directories(siv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Where preset_search_dirs() finds the source tree's presets (style/style.cpp).

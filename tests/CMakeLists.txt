@@ -21,6 +21,7 @@ add_executable(siv_tests
   io/itksnap_labels_test.cpp
   session/session_test.cpp
   drawing/drawing_test.cpp
+  drawing/drawing_bounds_test.cpp
   volume/volume_test.cpp
   camera/camera_test.cpp
   gbuffer/gradient_test.cpp
@@ -40,6 +41,8 @@ add_executable(siv_tests
   lines/hausdorff_test.cpp
   lines/bezier_fit_test.cpp
   lines/waviness_test.cpp
+  lines/line_cleanup_test.cpp
+  lines/curve_smoothing_test.cpp
   support/test_paths.cpp
   support/test_volumes.cpp
   support/test_gbuffers.cpp

@@ -8,7 +8,9 @@
 
 #include "core/checks.h"
 #include "core/rng.h"
+#include "lines/curve_smoothing.h"
 #include "lines/hausdorff.h"
+#include "lines/line_cleanup.h"
 #include "lines/waviness.h"
 #include "npr/silhouette.h"
 
@@ -126,6 +128,42 @@ std::vector<EdgeChain> filter_chain_points(const std::vector<EdgeChain>& chains,
   return out;
 }
 
+// Whether the silhouette through image point p (running along unit `tangent`) has the paper on one side: no hit
+// (or the image's edge) 1.5 px across it on either side.
+bool against_paper(const GBuffers& g, const Eigen::Vector2d& p, const Eigen::Vector2d& tangent) {
+  const Eigen::Vector2d across(-tangent.y(), tangent.x());
+  for (const double sign : {-1.0, 1.0}) {
+    const Eigen::Vector2d q = p + across * (1.5 * sign);
+    const int x = static_cast<int>(std::floor(q.x())), y = static_cast<int>(std::floor(q.y()));
+    if (!g.label.contains(x, y) || !g.is_hit(x, y)) return true;
+  }
+  return false;
+}
+
+// The index of the point of `points` nearest p: a walk from `hint` in both directions (the fitted nodes run along
+// the traced points in order) that stops once 64 points past the best without improvement, then checked
+// against the whole set when the walk's best is farther than 2 px (a closed piece's seam).
+std::size_t nearest_point(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& p, std::size_t hint) {
+  const std::size_t n = points.size();
+  hint = std::min(hint, n - 1);
+  std::size_t best = hint;
+  double best_d = (points[hint] - p).squaredNorm();
+  for (const int dir : {-1, 1}) {
+    std::size_t since = 0;
+    for (std::size_t k = hint; since < 64;) {
+      if (dir < 0 ? k == 0 : k + 1 >= n) break;
+      k = dir < 0 ? k - 1 : k + 1;
+      const double d = (points[k] - p).squaredNorm();
+      if (d < best_d) best_d = d, best = k, since = 0;
+      else ++since;
+    }
+  }
+  if (best_d > 4)
+    for (std::size_t k = 0; k < n; ++k)
+      if ((points[k] - p).squaredNorm() < best_d) best_d = (points[k] - p).squaredNorm(), best = k;
+  return best;
+}
+
 std::vector<EdgeChain> concat(const std::vector<EdgeChain>& a, const std::vector<EdgeChain>& b) {
   std::vector<EdgeChain> out = a;
   out.insert(out.end(), b.begin(), b.end());
@@ -144,7 +182,9 @@ bool operator==(const OutlineGlobalParams& a, const OutlineGlobalParams& b) {
          a.hausdorff_px == b.hausdorff_px &&
          a.dominance == b.dominance && a.fit.tolerance_px == b.fit.tolerance_px &&
          a.fit.corner_angle_deg == b.fit.corner_angle_deg && a.fit.max_iterations == b.fit.max_iterations &&
-         a.min_length_px == b.min_length_px;
+         a.min_length_px == b.min_length_px && a.ghost_mm == b.ghost_mm && a.join_gap_mm == b.join_gap_mm &&
+         a.min_piece_mm == b.min_piece_mm && a.min_loop_mm == b.min_loop_mm && a.smooth_mm == b.smooth_mm &&
+         a.smooth_tolerance_mm == b.smooth_tolerance_mm;
 }
 
 void check_outline_params(const OutlineGlobalParams& p, const std::filesystem::path& file, const std::string& where) {
@@ -156,6 +196,12 @@ void check_outline_params(const OutlineGlobalParams& p, const std::filesystem::p
   require_in(p.fit.corner_angle_deg, 0, 180, file, where + ".corner_angle_deg");
   require_int_in(p.fit.max_iterations, 0, 100, file, where + ".fit_iterations");
   require_in(p.min_length_px, 0, 1000, file, where + ".min_length_px");
+  require_in(p.ghost_mm, 0, 5, file, where + ".ghost_mm");
+  require_in(p.join_gap_mm, 0, 5, file, where + ".join_gap_mm");
+  require_in(p.min_piece_mm, 0, 50, file, where + ".min_piece_mm");
+  require_in(p.min_loop_mm, 0, 50, file, where + ".min_loop_mm");
+  require_in(p.smooth_mm, 0, 10, file, where + ".smooth_mm");
+  require_in(p.smooth_tolerance_mm, 0, 1, file, where + ".smooth_tolerance_mm");
 }
 
 void check_outline_params(const OutlineLabelParams& p, const std::filesystem::path& file, const std::string& where) {
@@ -170,6 +216,12 @@ void check_outline_params(const OutlineLabelParams& p, const std::filesystem::pa
   if (p.shade_min > p.shade_max) throw InputError(file, where + ".shade_min", "must not exceed shade_max");
   require_in(p.wave_amplitude_mm, 0, 5, file, where + ".wave_amplitude_mm");
   require_in(p.wave_length_mm, 0.5, 500, file, where + ".wave_length_mm");
+  require_above(p.silhouette_width_pt, 0, 50, file, where + ".silhouette_width_pt");
+  require_above(p.contour_width_pt, 0, 50, file, where + ".contour_width_pt");
+  require_above(p.crease_width_pt, 0, 50, file, where + ".crease_width_pt");
+  require_in(p.light_swell, 0, 0.9, file, where + ".light_swell");
+  require_in(p.taper_mm, 0, 20, file, where + ".taper_mm");
+  require_in(p.taper_end, 0.05, 1, file, where + ".taper_end");
 }
 
 OutlineEdges detect_outline_edges(const GBuffers& g, const Camera& camera, const OutlineGlobalParams& params) {
@@ -246,29 +298,42 @@ Layer outline_layer(const OutlineEdges& edges, const GBuffers& g, const LightMap
                     const OutlineLabelParams& lp, const OutlineGlobalParams& global, double page_mm_per_px,
                     std::uint64_t seed, std::string name) {
   check_outline_params(lp);
+  check_outline_params(global);
   if (!(page_mm_per_px > 0) || !std::isfinite(page_mm_per_px))
     throw InputError({}, "page_mm_per_px", "must be positive and finite");
   Pcg32 wave_rng = derive_stream(seed, kOutlineWaveStage, label);
   const WaveParams wave{lp.wave_amplitude_mm / page_mm_per_px, lp.wave_length_mm / page_mm_per_px};
+  const double px_per_mm = 1 / page_mm_per_px;
   Layer layer;
   layer.name = std::move(name);
 
-  // The pieces of this label: its silhouettes whole, and the runs of edge points whose front pixel is its.
-  std::vector<EdgeChain> pieces;
+  // The pieces of this label: its silhouettes whole (against the paper, or an occluding contour where another
+  // label lies across them), its depth edges (occluding contours) and normal edges (creases) where its pixel is
+  // in front.
+  std::vector<LinePiece> pieces;
   for (std::size_t i = 0; i < edges.silhouettes.size(); ++i)
-    if (edges.silhouette_label[i] == label) pieces.push_back(edges.silhouettes[i]);
-  for (const auto* set : {&edges.depth, &edges.normal})
+    if (edges.silhouette_label[i] == label) {
+      const EdgeChain& c = edges.silhouettes[i];
+      std::vector<char> paper(c.points.size());
+      for (std::size_t k = 0; k < c.points.size(); ++k) paper[k] = against_paper(g, c.points[k], chain_tangent(c, k));
+      paper = majority_along(c, paper, 4.0);
+      LinePiece p{c.points, {}, c.closed};
+      for (const char f : paper) p.role.push_back(f ? LineRole::Silhouette : LineRole::Contour);
+      pieces.push_back(std::move(p));
+    }
+  for (const auto* set : {&edges.depth, &edges.normal}) {
+    const LineRole role = set == &edges.depth ? LineRole::Contour : LineRole::Crease;
     for (const EdgeChain& c : *set) {
-      EdgeChain run;
+      LinePiece run;
       const auto flush = [&] {
-        if (run.points.size() >= 2 && chain_length(run) >= global.min_length_px) pieces.push_back(run);
+        if (run.points.size() >= 2 && piece_length(run) >= global.min_length_px) pieces.push_back(run);
         run = {};
       };
       for (std::size_t k = 0; k < c.points.size(); ++k) {
         const Eigen::Vector2i f = front_pixel(g, c.points[k]);
         if (f.x() >= 0 && g.label(f.x(), f.y()) == label) {
           run.points.push_back(c.points[k]);
-          run.strength.push_back(k < c.strength.size() ? c.strength[k] : 0);
+          run.role.push_back(role);
         } else {
           flush();
         }
@@ -277,6 +342,21 @@ Layer outline_layer(const OutlineEdges& edges, const GBuffers& g, const LightMap
       if (whole) run.closed = c.closed;
       flush();
     }
+  }
+
+  // Role widths in pt, and (for gaps measured between the strokes' edges) half of them in image px.
+  const double role_width[3] = {lp.weight_by_role ? lp.silhouette_width_pt : lp.width_pt,
+                                lp.weight_by_role ? lp.contour_width_pt : lp.width_pt,
+                                lp.weight_by_role ? lp.crease_width_pt : lp.width_pt};
+  LineCleanupParams clean;
+  clean.ghost_px = global.ghost_mm * px_per_mm;
+  clean.join_gap_px = global.join_gap_mm * px_per_mm;
+  clean.min_piece_px = global.min_piece_mm * px_per_mm;
+  clean.min_loop_px = global.min_loop_mm * px_per_mm;
+  for (int r = 0; r < 3; ++r) clean.half_width_px[r] = 0.5 * role_width[r] / kPtPerMm * px_per_mm;
+  pieces = clean_lines(pieces, clean);
+  const CurveSmoothingParams smoothing{global.smooth_mm * px_per_mm, global.smooth_tolerance_mm * px_per_mm,
+                                       global.fit.corner_angle_deg};
 
   // The depth range of the label's hits, for width from depth.
   float near = std::numeric_limits<float>::infinity(), far = -near;
@@ -284,23 +364,59 @@ Layer outline_layer(const OutlineEdges& edges, const GBuffers& g, const LightMap
     for (int x = 0; x < g.width(); ++x)
       if (g.label(x, y) == label) near = std::min(near, g.depth_mm(x, y)), far = std::max(far, g.depth_mm(x, y));
 
-  for (const EdgeChain& piece : pieces) {
-    const BezierChain fit = make_wavy(fit_bezier_chain(piece.points, piece.closed, global.fit), wave, wave_rng);
+  const double taper_px = lp.taper_mm * px_per_mm;
+  for (LinePiece& piece : pieces) {
+    piece.points = smooth_curve(piece.points, piece.closed, smoothing);
+    BezierChain fit = fit_bezier_chain(piece.points, piece.closed, global.fit);
     if (fit.nodes.size() < 2) continue;
+    // Open strokes taper: nodes close enough together near the ends that the width can follow.
+    const bool tapers = !piece.closed && taper_px > 0;
+    if (tapers) fit = subdivide(fit, std::max(0.5, taper_px / 3));
+    fit = make_wavy(fit, wave, wave_rng);
+    // Arc length at each node (each segment sampled at 16 points).
+    std::vector<double> arc(fit.nodes.size(), 0);
+    for (std::size_t i = 0; i + 1 < fit.nodes.size(); ++i) {
+      double len = 0;
+      Eigen::Vector2d prev = fit.nodes[i];
+      for (int k = 1; k <= 16; ++k) {
+        const Eigen::Vector2d q = bezier_point(fit, i, k / 16.0);
+        len += (q - prev).norm();
+        prev = q;
+      }
+      arc[i + 1] = arc[i] + len;
+    }
+    const double total = arc.back();
+    const double taper_len = std::min(taper_px, 0.5 * total);
     Stroke s;
     s.kind = CurveKind::Bezier;
     s.controls = fit.controls;
-    for (const Eigen::Vector2d& p : fit.nodes) {
+    std::size_t hint = 0;
+    for (std::size_t i = 0; i < fit.nodes.size(); ++i) {
+      const Eigen::Vector2d& p = fit.nodes[i];
       StrokeNode n;
       n.p = p;
+      // The role of the nearest traced point (searched from the previous node's, the nodes run along the piece).
+      hint = nearest_point(piece.points, p, hint);
+      const LineRole role = piece.role[hint];
       const Eigen::Vector2i f = front_pixel(g, p);
       const double darkness = f.x() >= 0 ? 1.0 - std::clamp(double(light.blurred(f.x(), f.y())), 0.0, 1.0) : 0.5;
+      const double t_depth = f.x() >= 0 && far > near ? (g.depth_mm(f.x(), f.y()) - near) / (far - near) : 0.5;
       double width = lp.width_pt;
-      if (lp.width_from_light) width = lp.width_min_pt + darkness * (lp.width_max_pt - lp.width_min_pt);
-      if (lp.width_from_depth && f.x() >= 0 && far > near) {
-        const double t = (g.depth_mm(f.x(), f.y()) - near) / (far - near);
-        const double by_depth = lp.width_max_pt - t * (lp.width_max_pt - lp.width_min_pt);
-        width = lp.width_from_light ? 0.5 * (width + by_depth) : by_depth;
+      if (lp.weight_by_role) {
+        width = role_width[static_cast<int>(role)];
+        if (lp.width_from_light) width *= 1 + lp.light_swell * (2 * darkness - 1);
+        if (lp.width_from_depth) width *= 1 + lp.light_swell * (1 - 2 * t_depth);
+      } else {
+        if (lp.width_from_light) width = lp.width_min_pt + darkness * (lp.width_max_pt - lp.width_min_pt);
+        if (lp.width_from_depth && f.x() >= 0 && far > near) {
+          const double by_depth = lp.width_max_pt - t_depth * (lp.width_max_pt - lp.width_min_pt);
+          width = lp.width_from_light ? 0.5 * (width + by_depth) : by_depth;
+        }
+      }
+      if (tapers && taper_len > 0) {
+        const double u = std::clamp(std::min(arc[i], total - arc[i]) / taper_len, 0.0, 1.0);
+        const double smooth = u * u * (3 - 2 * u);
+        width *= lp.taper_end + (1 - lp.taper_end) * smooth;
       }
       n.width_pt = width;
       n.shade = lp.shade_from_light ? lp.shade_min + darkness * (lp.shade_max - lp.shade_min) : lp.shade;

@@ -38,6 +38,20 @@ struct OutlineGlobalParams {  // for the whole image (edge detection runs once o
   EdgeDominance dominance = EdgeDominance::Depth;  // silhouettes always dominate both
   BezierFitParams fit{0.5, 50, 4};  // tolerance in G-buffer px
   double min_length_px = 4;         // shorter pieces are dropped; >= 0
+  // A draughtsman's clean-up (lines/line_cleanup.h), every distance in page mm so that a preview, an export and
+  // a poster clean alike: lines within ghost_mm of a more dominant one are trimmed (0..5); ends whose strokes'
+  // edges are closer than join_gap_mm are joined or snapped onto the line ahead (0..5); open pieces shorter than
+  // min_piece_mm are dropped unless they reach another line (0..50); closed contours less than min_loop_mm
+  // across are dropped (0..50). 0 turns a step off.
+  double ghost_mm = 0.5;
+  double join_gap_mm = 0.4;
+  double min_piece_mm = 2.0;
+  double min_loop_mm = 3.0;
+  // Smoothing of every line on the page before fitting (lines/curve_smoothing.h): a Gaussian of smooth_mm
+  // along the line (0..10, 0 = off), moving no point more than smooth_tolerance_mm from where it was traced
+  // (0..1): the stated tolerance against the traced surface outline. Corners sharper than corner_angle_deg stay.
+  double smooth_mm = 1.0;
+  double smooth_tolerance_mm = 0.05;
   friend bool operator==(const OutlineGlobalParams& a, const OutlineGlobalParams& b);
 };
 
@@ -51,6 +65,17 @@ struct OutlineLabelParams {  // per interest label
   double shade_min = 0.35, shade_max = 1.0;
   double wave_amplitude_mm = 0;              // hand-drawn waviness across the line, page mm; 0 = none; 0..5
   double wave_length_mm = 8;                 // its wavelength along the line, page mm; 0.5..500
+  // Weight by role (outlines only; the copper-plate "line" ignores these): with weight_by_role the width is the
+  // role's width, the outline against the paper heaviest, occluding contours (depth edges, outlines between two
+  // labels) next, creases (normal edges) thinnest; width_from_light / width_from_depth then swell it by up to
+  // +-light_swell (0..0.9: darker or nearer wider), and width_pt, width_min_pt, width_max_pt are unused.
+  bool weight_by_role = true;
+  double silhouette_width_pt = 1.25, contour_width_pt = 0.7, crease_width_pt = 0.4;  // > 0
+  double light_swell = 0.15;
+  // Every open stroke tapers over taper_mm at each end (page mm, 0..20, at most half its length; 0 = off) to
+  // taper_end times its width (0.05..1).
+  double taper_mm = 1.2;
+  double taper_end = 0.25;
   friend bool operator==(const OutlineLabelParams&, const OutlineLabelParams&) = default;
 };
 

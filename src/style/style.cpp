@@ -77,7 +77,7 @@ std::optional<int> label_number(const std::string& key) {
 
 PageStyle read_page(const Reader& r, const json& v) {
   r.expect_object(v, "page");
-  r.only_keys(v, "page", {"width_mm", "height_mm", "margin_mm", "raster_dpi"});
+  r.only_keys(v, "page", {"width_mm", "height_mm", "margin_mm", "raster_dpi", "fit"});
   PageStyle p;
   r.read_number(v, "page", "width_mm", p.width_mm);
   r.read_number(v, "page", "height_mm", p.height_mm);
@@ -91,6 +91,7 @@ PageStyle read_page(const Reader& r, const json& v) {
                                  number_text(p.width_mm) + " x " + number_text(p.height_mm) +
                                  " mm page (twice the margin must be less than the width and the height)");
   require_in(p.raster_dpi, 10, 4800, r.file, "page.raster_dpi");
+  if (const json* f = Reader::optional(v, "fit")) p.fit = r.boolean(*f, "page.fit");
   return p;
 }
 
@@ -245,7 +246,16 @@ std::optional<OutlineLabelParams> read_outline_technique(const Reader& r, const 
                                                          OutlineLabelParams p = {}) {
   if (!is_technique_object(r, v, path)) return std::nullopt;
   r.only_keys(v, path, {"width_pt", "width_from_light", "width_from_depth", "width_min_pt", "width_max_pt", "shade",
-                        "shade_from_light", "shade_min", "shade_max", "wave_amplitude_mm", "wave_length_mm"});
+                        "shade_from_light", "shade_min", "shade_max", "wave_amplitude_mm", "wave_length_mm",
+                        "weight_by_role", "silhouette_width_pt", "contour_width_pt", "crease_width_pt", "light_swell",
+                        "taper_mm", "taper_end"});
+  r.read_number(v, path, "silhouette_width_pt", p.silhouette_width_pt);
+  r.read_number(v, path, "contour_width_pt", p.contour_width_pt);
+  r.read_number(v, path, "crease_width_pt", p.crease_width_pt);
+  r.read_number(v, path, "light_swell", p.light_swell);
+  r.read_number(v, path, "taper_mm", p.taper_mm);
+  r.read_number(v, path, "taper_end", p.taper_end);
+  if (const json* b = Reader::optional(v, "weight_by_role")) p.weight_by_role = r.boolean(*b, path + ".weight_by_role");
   r.read_number(v, path, "width_pt", p.width_pt);
   r.read_number(v, path, "width_min_pt", p.width_min_pt);
   r.read_number(v, path, "width_max_pt", p.width_max_pt);
@@ -333,7 +343,8 @@ CannyParams read_canny(const Reader& r, const json& v, const std::string& path, 
 OutlineGlobalParams read_outline_global(const Reader& r, const json& v) {
   r.expect_object(v, "outline");
   r.only_keys(v, "outline", {"silhouettes", "depth_edges", "normal_edges", "depth", "normal", "depth_jump_percent", "hausdorff_px",
-                             "dominance", "fit_tolerance_px", "corner_angle_deg", "fit_iterations", "min_length_px"});
+                             "dominance", "fit_tolerance_px", "corner_angle_deg", "fit_iterations", "min_length_px",
+                             "ghost_mm", "join_gap_mm", "min_piece_mm", "min_loop_mm", "smooth_mm", "smooth_tolerance_mm"});
   OutlineGlobalParams p;
   if (const json* b = Reader::optional(v, "silhouettes")) p.silhouettes = r.boolean(*b, "outline.silhouettes");
   if (const json* b = Reader::optional(v, "depth_edges")) p.depth_edges = r.boolean(*b, "outline.depth_edges");
@@ -355,6 +366,10 @@ OutlineGlobalParams read_outline_global(const Reader& r, const json& v) {
   if (const json* i = Reader::optional(v, "fit_iterations"))
     p.fit.max_iterations = static_cast<int>(r.integer(*i, "outline.fit_iterations", 0, 100));
   r.read_number(v, "outline", "min_length_px", p.min_length_px);
+  for (const auto& [key, field] : {std::pair{"ghost_mm", &p.ghost_mm}, {"join_gap_mm", &p.join_gap_mm},
+                                   {"min_piece_mm", &p.min_piece_mm}, {"min_loop_mm", &p.min_loop_mm},
+                                   {"smooth_mm", &p.smooth_mm}, {"smooth_tolerance_mm", &p.smooth_tolerance_mm}})
+    r.read_number(v, "outline", key, *field);
   check_outline_params(p, r.file, "outline");
   return p;
 }
@@ -368,7 +383,10 @@ json outline_label_json(const OutlineLabelParams& p) {
   return {{"width_pt", p.width_pt},         {"width_from_light", p.width_from_light}, {"width_from_depth", p.width_from_depth},
           {"width_min_pt", p.width_min_pt}, {"width_max_pt", p.width_max_pt},         {"shade", p.shade},
           {"shade_from_light", p.shade_from_light}, {"shade_min", p.shade_min},       {"shade_max", p.shade_max},
-          {"wave_amplitude_mm", p.wave_amplitude_mm}, {"wave_length_mm", p.wave_length_mm}};
+          {"wave_amplitude_mm", p.wave_amplitude_mm}, {"wave_length_mm", p.wave_length_mm},
+          {"weight_by_role", p.weight_by_role}, {"silhouette_width_pt", p.silhouette_width_pt},
+          {"contour_width_pt", p.contour_width_pt}, {"crease_width_pt", p.crease_width_pt},
+          {"light_swell", p.light_swell}, {"taper_mm", p.taper_mm}, {"taper_end", p.taper_end}};
 }
 
 json copperplate_json(const CopperplateParams& p) {
@@ -577,7 +595,8 @@ nlohmann::json style_to_json(const Style& s) {
   j["page"] = {{"width_mm", s.page.width_mm},
                {"height_mm", s.page.height_mm},
                {"margin_mm", s.page.margin_mm},
-               {"raster_dpi", s.page.raster_dpi}};
+               {"raster_dpi", s.page.raster_dpi},
+               {"fit", s.page.fit}};
   j["background"] = s.background == Polarity::BlackOnWhite ? "white" : "black";
   j["seed"] = s.seed;
   j["gbuffer"] = {{"size_px", s.gbuffer.size_px},
@@ -605,7 +624,13 @@ nlohmann::json style_to_json(const Style& s) {
                   {"fit_tolerance_px", o.fit.tolerance_px},
                   {"corner_angle_deg", o.fit.corner_angle_deg},
                   {"fit_iterations", o.fit.max_iterations},
-                  {"min_length_px", o.min_length_px}};
+                  {"min_length_px", o.min_length_px},
+                  {"ghost_mm", o.ghost_mm},
+                  {"join_gap_mm", o.join_gap_mm},
+                  {"min_piece_mm", o.min_piece_mm},
+                  {"min_loop_mm", o.min_loop_mm},
+                  {"smooth_mm", o.smooth_mm},
+                  {"smooth_tolerance_mm", o.smooth_tolerance_mm}};
   json labels = json::object();
   if (s.default_label) labels["default"] = label_json(*s.default_label, true);
   for (const auto& [label, style] : s.labels) labels[std::to_string(label)] = label_json(style, false);

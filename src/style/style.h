@@ -30,6 +30,7 @@ struct PageStyle {
   double width_mm = 120, height_mm = 120;  // the page; each in (0, 2000]
   double margin_mm = 5;                    // blank border on every side; >= 0, leaves a positive drawing area
   double raster_dpi = 300;                 // PNG output resolution, pixels per inch; 10..4800
+  bool fit = false;  // after drawing, the page becomes the ink plus the margin (drawing_bounds.h)
   friend bool operator==(const PageStyle&, const PageStyle&) = default;
 };
 

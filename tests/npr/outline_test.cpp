@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "gbuffer/raycast.h"
 #include "phantom/phantoms.h"
 #include "support/test_volumes.h"
@@ -69,6 +71,8 @@ TEST_CASE("Outline widths and shades follow the light within their ranges", "[ou
   const OutlineGlobalParams gp;
   const OutlineEdges e = detect_outline_edges(s.g, s.camera, gp);
   OutlineLabelParams constant, varying;
+  constant.weight_by_role = varying.weight_by_role = false;  // the widths of one range for every line, untapered
+  constant.taper_mm = varying.taper_mm = 0;
   constant.width_pt = 0.7;
   constant.shade = 0.9;
   varying.width_from_light = varying.shade_from_light = true;
@@ -176,4 +180,152 @@ TEST_CASE("Wavy outlines stay within their amplitude of the straight ones and fo
     ref.controls = straight.strokes[i].controls;
     for (const StrokeNode& n : w1.strokes[i].nodes) CHECK(distance_to_chain(ref, n.p) <= 2.0 + 1e-6);
   }
+}
+
+TEST_CASE("Line weight follows the role: the outline against the paper heaviest, open strokes taper", "[outline]") {
+  const Scene s = two_balls(160);
+  const OutlineGlobalParams gp;
+  const OutlineEdges e = detect_outline_edges(s.g, s.camera, gp);
+  OutlineLabelParams lp;  // roles on, no light: silhouette 1.25 pt, contour 0.7, crease 0.4, taper to a quarter
+  const Layer a = outline_layer(e, s.g, s.light, 1, lp, gp, 0.1, 1, "a");
+  REQUIRE(!a.strokes.empty());
+  const auto next_to_paper = [&](const Eigen::Vector2d& p) {
+    for (int dy = -3; dy <= 3; ++dy)
+      for (int dx = -3; dx <= 3; ++dx) {
+        const int x = int(p.x()) + dx, y = int(p.y()) + dy;
+        if (!s.g.label.contains(x, y) || s.g.label(x, y) == 0) return true;
+      }
+    return false;
+  };
+  int heavy = 0, open = 0;
+  for (const Stroke& st : a.strokes) {
+    const bool closed = (st.nodes.front().p - st.nodes.back().p).norm() < 1e-9;
+    if (closed) {
+      // Against the paper the silhouette width; where ball a passes in front of ball b, a lighter contour.
+      for (const StrokeNode& n : st.nodes) {
+        const bool is_heavy = std::abs(n.width_pt - lp.silhouette_width_pt) < 1e-9;
+        CHECK((is_heavy || (n.width_pt >= lp.contour_width_pt - 1e-9 && n.width_pt < lp.silhouette_width_pt)));
+        if (is_heavy) {
+          ++heavy;
+          CHECK(next_to_paper(n.p));
+        }
+        if (!next_to_paper(n.p)) CHECK(n.width_pt < lp.silhouette_width_pt);
+      }
+    } else {
+      ++open;
+      // Tapered: the ends are a quarter of the widest node.
+      double widest = 0;
+      for (const StrokeNode& n : st.nodes) widest = std::max(widest, n.width_pt);
+      CHECK(st.nodes.front().width_pt == Approx(lp.taper_end * widest).epsilon(0.3));
+      CHECK(st.nodes.back().width_pt < 0.5 * widest);
+    }
+  }
+  CHECK(heavy >= 2);  // ball a's outline against the paper
+  // The light swells a role's width by at most light_swell; the silhouette stays the heaviest line.
+  lp.width_from_light = true;
+  const Layer lit = outline_layer(e, s.g, s.light, 1, lp, gp, 0.1, 1, "lit");
+  for (const Stroke& st : lit.strokes)
+    for (const StrokeNode& n : st.nodes) CHECK(n.width_pt <= lp.silhouette_width_pt * (1 + lp.light_swell) + 1e-9);
+}
+
+namespace {
+
+// A 200 x 200 px buffer (1 mm per px in the world) of one label: a disc of radius 60 px around (100, 100) whose
+// edge ripples by 0.4 px (wavelength 21 px: the lumps of a surface across thick slices) and carries a real
+// bump 4 px high and 8 px wide at the top. Coverage is 0.5 + the signed distance, so the silhouette is sub-pixel.
+double bumpy_radius(double angle, bool ripple) {
+  double r = 60;
+  if (ripple) r += 0.4 * std::sin(18 * angle);  // 18 waves round: a wavelength of 21 px
+  const double d = std::remainder(angle + M_PI / 2, 2 * M_PI) * 60;  // px along the edge from the top
+  if (std::abs(d) < 4) r += 2 * (1 + std::cos(M_PI * d / 4));
+  return r;
+}
+
+GBuffers bumpy_disc(Camera& camera) {
+  camera.extent_mm = 200;
+  camera.width_px = camera.height_px = 200;
+  GBuffers g = make_empty_gbuffers(200, 200);
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 200; ++x) {
+      const double dx = x + 0.5 - 100, dy = y + 0.5 - 100;
+      const double sd = bumpy_radius(std::atan2(dy, dx), true) - std::hypot(dx, dy);
+      g.coverage(x, y) = static_cast<float>(std::clamp(0.5 + sd, 0.0, 1.0));
+      if (sd < 0) continue;
+      g.label(x, y) = 1;
+      g.segment(x, y) = 1;
+      g.depth_mm(x, y) = 100;
+      g.normal(x, y) = Eigen::Vector3f(0, 0, -1);
+      g.world_mm(x, y) = Eigen::Vector3f(float(x), float(y), 0);
+    }
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("Smoothing takes the lumps off a silhouette and keeps a small real feature", "[outline]") {
+  Camera camera;
+  const GBuffers g = bumpy_disc(camera);
+  LightMap light;
+  light.raw = light.blurred = Image<float>(200, 200, 0.5f);
+  OutlineGlobalParams gp;
+  gp.depth_edges = gp.normal_edges = false;
+  gp.fit.tolerance_px = 0.1;           // so the fit keeps what the trace holds
+  const double page_mm_per_px = 0.1;  // smoothing sigma 1 mm = 10 px, tolerance 0.05 mm = 0.5 px
+  const OutlineEdges e = detect_outline_edges(g, camera, gp);
+  const Layer smooth = outline_layer(e, g, light, 1, {}, gp, page_mm_per_px, 1, "s");
+  gp.smooth_mm = 0;
+  const Layer raw = outline_layer(e, g, light, 1, {}, gp, page_mm_per_px, 1, "r");
+  REQUIRE(smooth.strokes.size() == 1);
+  REQUIRE(raw.strokes.size() == 1);
+  // The curve sampled finely: the rms of its radius about the unrippled disc away from the bump, and its
+  // highest point over the bump.
+  const auto measure = [](const Stroke& st, double& rms, double& top) {
+    BezierChain c;
+    for (const StrokeNode& n : st.nodes) c.nodes.push_back(n.p);
+    c.controls = st.controls;
+    double sum = 0;
+    int count = 0;
+    top = 0;
+    for (std::size_t i = 0; i + 1 < c.nodes.size(); ++i)
+      for (int k = 0; k < 20; ++k) {
+        const Eigen::Vector2d p = bezier_point(c, i, k / 20.0) - Eigen::Vector2d(100, 100);
+        const double angle = std::atan2(p.y(), p.x());
+        const double along = std::abs(std::remainder(angle + M_PI / 2, 2 * M_PI)) * 60;
+        if (along < 3) top = std::max(top, p.norm() - 60);
+        if (along > 30) sum += std::pow(p.norm() - bumpy_radius(angle, false), 2), ++count;
+      }
+    rms = std::sqrt(sum / count);
+  };
+  double rms_raw, top_raw, rms_smooth, top_smooth;
+  measure(raw.strokes[0], rms_raw, top_raw);
+  measure(smooth.strokes[0], rms_smooth, top_smooth);
+  CHECK(rms_raw > 0.2);                  // the ripple (0.28 px rms) is traced
+  CHECK(rms_smooth < 0.5 * rms_raw);     // and mostly gone
+  CHECK(top_raw > 3);                    // the 4 px bump is traced
+  CHECK(top_smooth > top_raw - 0.5 - 0.2);  // and keeps all but the tolerance (0.5 px) and the fit's 0.1 px
+}
+
+TEST_CASE("An open outline stroke tapers at both ends over taper_mm", "[outline]") {
+  const StepScene s = depth_step(12, 0.9);  // one depth edge down the whole image, an occluding contour
+  OutlineGlobalParams gp;
+  gp.silhouettes = gp.normal_edges = false;
+  LightMap light;
+  light.raw = light.blurred = Image<float>(120, 120, 0.5f);
+  OutlineLabelParams lp;
+  const Layer l = outline_layer(detect_outline_edges(s.g, s.camera, gp), s.g, light, 1, lp, gp, 0.1, 1, "t");
+  REQUIRE(l.strokes.size() == 1);
+  const Stroke& st = l.strokes[0];
+  CHECK(st.nodes.front().width_pt == Approx(lp.taper_end * lp.contour_width_pt));
+  CHECK(st.nodes.back().width_pt == Approx(lp.taper_end * lp.contour_width_pt));
+  // Full width farther than taper_mm (12 px at 0.1 mm per px) from both ends, thinner within it.
+  const double y0 = st.nodes.front().p.y(), y1 = st.nodes.back().p.y();
+  for (const StrokeNode& n : st.nodes) {
+    const double from_end = std::min(std::abs(n.p.y() - y0), std::abs(n.p.y() - y1));
+    if (from_end > 12.5) CHECK(n.width_pt == Approx(lp.contour_width_pt));
+    if (from_end < 11.5) CHECK(n.width_pt < lp.contour_width_pt);
+  }
+  lp.taper_mm = 0;
+  const Layer flat = outline_layer(detect_outline_edges(s.g, s.camera, gp), s.g, light, 1, lp, gp, 0.1, 1, "t");
+  REQUIRE(flat.strokes.size() == 1);
+  for (const StrokeNode& n : flat.strokes[0].nodes) CHECK(n.width_pt == Approx(lp.contour_width_pt));
 }
