@@ -9,11 +9,13 @@
 #include "cli_files.h"
 #include "commands.h"
 #include "core/error.h"
+#include "drawing/drawing_bounds.h"
 #include "illustrate/illustrate.h"
 #include "io/file_io.h"
 #include "io/seg_nrrd.h"
 #include "io/volume_io.h"
 #include "progress.h"
+#include "render/plot_svg.h"
 #include "render/render.h"
 #include "session/replay.h"
 #include "session/session.h"
@@ -27,7 +29,58 @@ struct RenderArgs {
   std::string dump_dir, save_camera;
   std::vector<std::string> outputs;
   bool quiet = false, force = false;
+  bool plotter = false;  // centre lines for a pen plotter (render/plot_svg.h); SVG outputs only
+  double width_mm = 0;   // > 0: the page fitted to the ink, this wide (a journal's column)
 };
+
+// The page fitted to the ink (style page.fit, or --width-mm). With a width, the drawing is made again on the
+// same G-buffers with a page scaled so that the ink is the width less the margins: every page-mm parameter
+// then means what it says at the printed size, and line widths stay in pt.
+Drawing fitted_drawing(const Illustration& ill, const Segmentation& seg, const Camera& camera, const Style& style,
+                       double width_mm) {
+  if (!style.page.fit && width_mm <= 0) return ill.drawing;
+  if (width_mm <= 0) {
+    Drawing d = ill.drawing;
+    fit_page_to_ink(d, style.page.margin_mm);
+    return d;
+  }
+  if (!(width_mm > 2 * style.page.margin_mm))
+    throw InputError({}, "--width-mm", "must be more than twice the page margin (" +
+                                           std::to_string(2 * style.page.margin_mm) + " mm)");
+  const std::optional<PageBox> ink = ink_bounds_mm(ill.drawing);
+  if (!ink || !(ink->width() > 0)) return ill.drawing;
+  Style scaled = style;
+  const double f = (width_mm - 2 * style.page.margin_mm) / ink->width();
+  scaled.page.width_mm = 2 * style.page.margin_mm + f * (style.page.width_mm - 2 * style.page.margin_mm);
+  scaled.page.height_mm = 2 * style.page.margin_mm + f * (style.page.height_mm - 2 * style.page.margin_mm);
+  if (scaled.page.width_mm > 2000 || scaled.page.height_mm > 2000)
+    throw InputError({}, "--width-mm", "makes a page over 2000 mm");
+  Drawing d = illustrate(GBuffers(ill.gbuffers), seg, camera, scaled, {}).drawing;
+  fit_page_to_ink(d, style.page.margin_mm, width_mm);
+  return d;
+}
+
+// The document's title and subject: the segmentation's name.
+std::pair<std::string, std::string> document_info(const std::filesystem::path& seg_path) {
+  std::string name = seg_path.filename().string();
+  for (const char* ext : {".seg.nrrd", ".nrrd", ".nii.gz", ".nii", ".mha", ".mhd"})
+    if (name.size() > std::string(ext).size() && name.ends_with(ext)) {
+      name.resize(name.size() - std::string(ext).size());
+      break;
+    }
+  return {name.empty() ? "SIV illustration" : name, "SIV illustration of " + seg_path.filename().string()};
+}
+
+// --plotter: each output as a plotter SVG, its pen-down and pen-up lengths on stdout, what it left out on stderr.
+void write_plotter_outputs(const Drawing& drawing, const std::vector<std::string>& outputs) {
+  for (const std::string& o : outputs) {
+    const render::PlotReport report = render::write_plotter_svg(drawing, o);
+    std::cout << render::to_string(report) << "\n";
+    if (report.skipped_raster_layers)
+      std::cerr << "plotter: skipped " << report.skipped_raster_layers << " raster layers (shading)\n";
+    if (report.skipped_texts) std::cerr << "plotter: skipped " << report.skipped_texts << " texts\n";
+  }
+}
 
 // Renders and reports; shared by render and demo.
 Illustration run_pipeline(const Volume& volume, const Segmentation& seg, const std::filesystem::path& seg_path,
@@ -49,6 +102,10 @@ Illustration run_pipeline(const Volume& volume, const Segmentation& seg, const s
 int run_render(const RenderArgs& a) {
   OutputTransaction tx(a.force);
   check_outputs(tx, a.outputs);
+  if (a.plotter)
+    for (const std::string& o : a.outputs)
+      if (render::format_from_path(o) != render::Format::Svg)
+        throw InputError(o, "--plotter", "plotter mode writes SVG only; name .svg outputs");
   if (!a.save_camera.empty()) tx.add_output(a.save_camera, "--save-camera");
   if (!a.dump_dir.empty()) check_dump_folder(a.dump_dir);
   const RenderInputs in = load_render_inputs(a.inputs);
@@ -57,7 +114,12 @@ int run_render(const RenderArgs& a) {
   const Style& style = in.style;
   const Camera& camera = in.camera;
   const Illustration ill = run_pipeline(volume, seg, in.segmentation_path, camera, style, a.quiet);
-  write_outputs(ill.drawing, style, a.outputs);
+  const Drawing drawing = fitted_drawing(ill, seg, camera, style, a.width_mm);
+  if (style.page.fit || a.width_mm > 0)
+    std::cout << "page fitted to the ink: " << drawing.width_mm << " x " << drawing.height_mm << " mm\n";
+  const auto [title, subject] = document_info(in.segmentation_path);
+  if (a.plotter) write_plotter_outputs(drawing, a.outputs);
+  else write_outputs(drawing, style, a.outputs, title, subject);
   if (!a.dump_dir.empty()) dump_buffers(ill, a.dump_dir);
   if (!a.save_camera.empty()) write_camera(camera, a.save_camera);
   print_written(tx.commit());
@@ -140,6 +202,13 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("-o,--output", a->outputs, "Output file(s): .png .pdf .svg .ps .eps (repeat for several, one pass)");
   cmd->add_option("--dump-buffers", a->dump_dir, "Also write the intermediate images (depth, normals, labels, light, ...) as PNG here");
   cmd->add_option("--save-camera", a->save_camera, "Also write the camera used as JSON");
+  cmd->add_flag("--plotter", a->plotter,
+                "Write centre lines for a pen plotter (SVG only): open paths by pen width, touching strokes joined, "
+                "order optimised; no paper, no rasters");
+  cmd->add_option("--width-mm", a->width_mm,
+                  "Fit the page to the ink and make it this wide, mm (a journal's column: 85, 175); lines keep "
+                  "their pt widths")
+      ->check(CLI::Range(1.0, 2000.0));
   cmd->add_flag("-q,--quiet", a->quiet, "No progress bar");
   cmd->add_flag("-f,--force", a->force, "Overwrite existing output files");
   cmd->footer(

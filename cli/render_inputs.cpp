@@ -40,9 +40,12 @@ void check_outputs(OutputTransaction& tx, const std::vector<std::string>& output
   }
 }
 
-void write_outputs(const Drawing& drawing, const Style& style, const std::vector<std::string>& outputs) {
+void write_outputs(const Drawing& drawing, const Style& style, const std::vector<std::string>& outputs,
+                   const std::string& title, const std::string& subject) {
   render::RenderOptions options;
   options.png_dpi = style.page.raster_dpi;
+  options.title = title;
+  options.subject = subject;
   for (const std::string& o : outputs) {
     render::write_drawing(drawing, o, options);
   }

@@ -44,6 +44,8 @@ Style load_style(const std::string& name_or_path);  // a file, or a preset's nam
 // (without --force) existing files.
 void check_outputs(OutputTransaction& tx, const std::vector<std::string>& outputs);
 // Each output in its format (PNG at the style's raster dpi), staged in the current transaction.
-void write_outputs(const Drawing& drawing, const Style& style, const std::vector<std::string>& outputs);
+// `title` and `subject` go into the PDF's document information and the PostScript %%Title.
+void write_outputs(const Drawing& drawing, const Style& style, const std::vector<std::string>& outputs,
+                   const std::string& title = {}, const std::string& subject = {});
 
 }  // namespace siv::cli

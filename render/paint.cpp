@@ -1,6 +1,7 @@
-// Paints a Drawing through Cairo: rasters under their clip paths, constant-width strokes as real round-capped
-// strokes (Béziers stay Béziers), varying-width strokes as filled outlines (stroke_geometry.h), and shade
-// that varies along a stroke as overlapping pieces of quantised grey, so no seam shows at any zoom.
+// Paints a Drawing through Cairo, one fill or stroke per stroke piece and dot: rasters under their clip paths,
+// constant-width strokes as real round-capped strokes (Béziers stay Béziers), varying-width strokes as filled
+// outlines (stroke_geometry.h), and shade that varies along a stroke as overlapping pieces of quantised grey,
+// so no seam shows at any zoom.
 #include "render/paint.h"
 
 #include <algorithm>
@@ -16,46 +17,36 @@ double grey_of(const Drawing& d, double shade) {
   return paper_grey(d.polarity) + shade * (ink_grey(d.polarity) - paper_grey(d.polarity));
 }
 
-// Collects consecutive pieces of one kind, grey and width into one Cairo path, painted with one fill or
-// stroke: fewer operators in the files, and one path per colour has no conflation seams.
-class Batcher {
- public:
-  enum class Mode { None, Fill, Stroke };
-  Batcher(cairo_t* cr, const Drawing& d, int levels) : cr_(cr), d_(d), levels_(levels) { cairo_new_path(cr_); }
-  ~Batcher() = default;
-  Batcher(const Batcher&) = delete;
-  Batcher& operator=(const Batcher&) = delete;
-
-  void begin(Mode mode, int level, double width) {
-    if (mode != mode_ || level != level_ || (mode == Mode::Stroke && width != width_)) flush();
-    mode_ = mode;
-    level_ = level;
-    width_ = width;
+// Paints the current path as one opaque fill (nonzero) or one round-capped, round-joined stroke, each its
+// own Cairo call: every stroke piece and every dot is one object in the vector files, in drawing order.
+// A path whose box lies wholly off the page is dropped instead (it has no ink there). The box is the one Cairo
+// itself tests (cairo_path_extents returns the box Cairo keeps of the path; a stroke grows it by half its
+// width), so a path painted here overlaps the page and Cairo's recording surfaces keep it: the SVG writer relies
+// on one element per call. Returns the number of calls made, 0 or 1.
+enum class Ink { Fill, Stroke };
+int paint_path(cairo_t* cr, const Drawing& d, const PageSizePt& page, Ink ink, int level, int levels, double width_pt) {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  cairo_path_extents(cr, &x0, &y0, &x1, &y1);
+  const double grow = ink == Ink::Stroke ? 0.5 * width_pt : 0;
+  x0 -= grow, y0 -= grow, x1 += grow, y1 += grow;
+  const bool on_page = x1 > x0 && y1 > y0 && x1 > 0 && y1 > 0 && x0 < page.width && y0 < page.height;
+  if (!on_page) {
+    cairo_new_path(cr);
+    return 0;
   }
-  void flush() {
-    if (mode_ == Mode::None) return;
-    const double g = grey_of(d_, level_shade(level_, levels_));
-    cairo_set_source_rgb(cr_, g, g, g);
-    if (mode_ == Mode::Fill) {
-      cairo_set_fill_rule(cr_, CAIRO_FILL_RULE_WINDING);
-      cairo_fill(cr_);
-    } else {
-      cairo_set_line_width(cr_, width_);
-      cairo_set_line_cap(cr_, CAIRO_LINE_CAP_ROUND);
-      cairo_set_line_join(cr_, CAIRO_LINE_JOIN_ROUND);
-      cairo_stroke(cr_);
-    }
-    mode_ = Mode::None;
+  const double g = grey_of(d, level_shade(level, levels));
+  cairo_set_source_rgb(cr, g, g, g);
+  if (ink == Ink::Fill) {
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+    cairo_fill(cr);
+  } else {
+    cairo_set_line_width(cr, width_pt);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    cairo_stroke(cr);
   }
-
- private:
-  cairo_t* cr_;
-  const Drawing& d_;
-  int levels_;
-  Mode mode_ = Mode::None;
-  int level_ = -1;
-  double width_ = 0;
-};
+  return 1;
+}
 
 void add_outline(cairo_t* cr, const OutlinePath& path) {
   for (const PathOp& op : path.ops) {
@@ -81,22 +72,24 @@ void add_chain(cairo_t* cr, const std::vector<CubicSegment>& chain) {
   }
 }
 
-void paint_stroke(const Stroke& stroke, const Affine2& pt_from_image, const RenderOptions& o, Batcher& batch,
-                  cairo_t* cr) {
+// One Cairo call per shade piece (a one-node stroke is one disc); returns the number of calls made.
+int paint_stroke(const Stroke& stroke, const Affine2& pt_from_image, const RenderOptions& o, const Drawing& d,
+                 const PageSizePt& page, cairo_t* cr) {
   const std::vector<CubicSegment> chain = stroke_segments(stroke, pt_from_image, o.min_width_pt);
-  if (chain.empty()) return;
+  if (chain.empty()) return 0;
+  cairo_new_path(cr);
   if (stroke.nodes.size() == 1) {  // a dot of the stroke's width
-    batch.begin(Batcher::Mode::Fill, shade_level(chain[0].s0, o.shade_levels), 0);
     OutlinePath disc;
     append_disc(chain[0].p0, chain[0].r0, disc);
     add_outline(cr, disc);
-    return;
+    return paint_path(cr, d, page, Ink::Fill, shade_level(chain[0].s0, o.shade_levels), o.shade_levels, 0);
   }
   const bool constant_width = std::all_of(chain.begin(), chain.end(), [&](const CubicSegment& c) {
     return c.r0 == chain[0].r0 && c.r1 == chain[0].r0;
   });
   const std::vector<ShadePiece> pieces = shade_pieces(chain, o.shade_levels);
   const double tol = o.tolerance_pt();
+  int calls = 0;
   for (std::size_t j = 0; j < pieces.size(); ++j) {
     // Every shade boundary must lie on a piece that runs past it, so nothing shows through the seam. A stroked
     // piece reaches to the end of piece j + 1; a filled varying-width piece is the exact brush of its stretch
@@ -104,15 +97,16 @@ void paint_stroke(const Stroke& stroke, const Affine2& pt_from_image, const Rend
     const double u1 = constant_width && j + 1 < pieces.size() ? pieces[j + 1].u1 : pieces[j].u1;
     const std::vector<CubicSegment> sub = sub_chain(chain, pieces[j].u0, u1);
     if (constant_width) {
-      batch.begin(Batcher::Mode::Stroke, pieces[j].level, 2 * chain[0].r0);
       add_chain(cr, sub);
+      calls += paint_path(cr, d, page, Ink::Stroke, pieces[j].level, o.shade_levels, 2 * chain[0].r0);
     } else {
-      batch.begin(Batcher::Mode::Fill, pieces[j].level, 0);
       OutlinePath outline;
       append_stroke_outline(sub, tol, outline);
       add_outline(cr, outline);
+      calls += paint_path(cr, d, page, Ink::Fill, pieces[j].level, o.shade_levels, 0);
     }
   }
+  return calls;
 }
 
 void add_clip_path(cairo_t* cr, const ClipPath& clip, const Affine2& pt_from_image) {
@@ -192,19 +186,34 @@ void paint_paper(cairo_t* cr, const Drawing& d) {
   cairo_fill(cr);
 }
 
-void paint_layer(cairo_t* cr, const Drawing& d, std::size_t index, const RenderOptions& o) {
+void paint_layer_raster(cairo_t* cr, const Drawing& d, std::size_t index) {
+  const Layer& layer = d.layers.at(index);
+  if (layer.raster) paint_raster(cr, d, *layer.raster, page_pt_from_image(d));
+  check_context(cr, "layer '" + layer.name + "'");
+}
+
+MarkCalls paint_layer_marks(cairo_t* cr, const Drawing& d, std::size_t index, const RenderOptions& o) {
   const Layer& layer = d.layers.at(index);
   const Affine2 pt_from_image = page_pt_from_image(d);
-  if (layer.raster) paint_raster(cr, d, *layer.raster, pt_from_image);
-  Batcher batch(cr, d, o.shade_levels);
-  for (const Stroke& s : layer.strokes) paint_stroke(s, pt_from_image, o, batch, cr);
+  const PageSizePt page = page_size_pt(d);
+  MarkCalls calls;
+  calls.strokes.reserve(layer.strokes.size());
+  calls.dots.reserve(layer.dots.size());
+  for (const Stroke& s : layer.strokes) calls.strokes.push_back(paint_stroke(s, pt_from_image, o, d, page, cr));
   for (const Dot& dot : layer.dots) {
-    batch.begin(Batcher::Mode::Fill, shade_level(dot.shade, o.shade_levels), 0);
+    cairo_new_path(cr);
     OutlinePath disc;
     append_disc(pt_from_image.apply(dot.centre), 0.5 * std::max(2 * dot.radius_pt, o.min_width_pt), disc);
     add_outline(cr, disc);
+    calls.dots.push_back(paint_path(cr, d, page, Ink::Fill, shade_level(dot.shade, o.shade_levels), o.shade_levels, 0));
   }
-  batch.flush();
+  check_context(cr, "layer '" + layer.name + "'");
+  return calls;
+}
+
+void paint_layer_texts(cairo_t* cr, const Drawing& d, std::size_t index) {
+  const Layer& layer = d.layers.at(index);
+  const Affine2 pt_from_image = page_pt_from_image(d);
   // Texts in the toy API's sans-serif face (captions only; Cairo embeds the font in vector files).
   for (const Text& t : layer.texts) {
     const double g = grey_of(d, t.shade);
@@ -217,6 +226,12 @@ void paint_layer(cairo_t* cr, const Drawing& d, std::size_t index, const RenderO
     cairo_new_path(cr);
   }
   check_context(cr, "layer '" + layer.name + "'");
+}
+
+void paint_layer(cairo_t* cr, const Drawing& d, std::size_t index, const RenderOptions& o) {
+  paint_layer_raster(cr, d, index);
+  paint_layer_marks(cr, d, index, o);
+  paint_layer_texts(cr, d, index);
 }
 
 void paint_drawing(cairo_t* cr, const Drawing& d, const RenderOptions& o) {

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <vector>
 
 #include "drawing/drawing.h"
 #include "render/render.h"
@@ -26,9 +27,20 @@ PageSizePt page_size_pt(const Drawing& drawing);
 // Fills the whole page with the paper colour.
 void paint_paper(cairo_t* cr, const Drawing& drawing);
 
-// Paints one layer: its raster (clipped), strokes, then dots. Shades are opaque greys (PostScript has no
-// transparency). Checks the context status afterwards.
+// Paints one layer: its raster (clipped), strokes, dots, then texts. Shades are opaque greys (PostScript has
+// no transparency). Every stroke piece and every dot is its own Cairo fill or stroke, in Drawing order (so
+// each is one object in the vector files); nothing is merged. Checks the context status afterwards.
 void paint_layer(cairo_t* cr, const Drawing& drawing, std::size_t layer, const RenderOptions& options);
+
+// The three parts of paint_layer, for writers that need to tell Cairo's output apart (svg_format.cpp).
+// How many Cairo calls (fills or strokes) each stroke and dot of a layer made, in Drawing order: a stroke
+// makes one per shade piece (shade_pieces), a dot one; 0 for one whose box lies wholly off the page.
+struct MarkCalls {
+  std::vector<int> strokes, dots;
+};
+void paint_layer_raster(cairo_t* cr, const Drawing& drawing, std::size_t layer);
+MarkCalls paint_layer_marks(cairo_t* cr, const Drawing& drawing, std::size_t layer, const RenderOptions& options);
+void paint_layer_texts(cairo_t* cr, const Drawing& drawing, std::size_t layer);
 
 // Paper (if options.paint_paper) and every layer.
 void paint_drawing(cairo_t* cr, const Drawing& drawing, const RenderOptions& options);

@@ -441,8 +441,18 @@ std::vector<FlatVertex> flatten(std::span<const CubicSegment> chain, double tole
 }
 
 void append_disc(const Vec2& centre, double r, OutlinePath& out) {
+  // Eight cubic arcs of 45 degrees (within 4e-6 r of the circle), not Cairo's arc: Cairo writes a small
+  // circle as two cubics, which poppler flattens into a "+" with a quarter of a stipple's ink missing at
+  // 300 dpi; with eight, poppler, mutool, rsvg and Cairo agree on a stipple's ink within 0.2 %.
+  constexpr int n = 8;
+  constexpr double step = 2 * kPi / n;
+  const double k = 4.0 / 3.0 * std::tan(step / 4);
   out.move_to(centre + Vec2(r, 0));
-  out.arc(centre, r, 0, 2 * kPi);
+  for (int i = 0; i < n; ++i) {
+    const Vec2 u0 = unit_at(step * i), u1 = unit_at(step * (i + 1));
+    const Vec2 t0(-u0.y(), u0.x()), t1(-u1.y(), u1.x());
+    out.curve_to(centre + r * (u0 + k * t0), centre + r * (u1 - k * t1), centre + r * u1);
+  }
   out.close();
 }
 

@@ -1,147 +1,134 @@
-// SVG: one Inkscape layer per Drawing layer, width and height in mm. Cairo 1.16 cannot name groups, so each
-// layer is drawn into an SVG surface of its own and the document is assembled from the pieces: their <defs>
-// are merged (every generated id prefixed with the layer, so the pieces' clip1/image5 never collide), their
-// bodies wrapped in <g inkscape:groupmode="layer" inkscape:label="NAME">. Nothing here draws a mesh pattern
-// (Cairo would rasterise the whole page).
-#include <cairo-svg.h>
-
-#include <charconv>
-#include <cstring>
-#include <map>
+// SVG: one Inkscape layer per Drawing layer, width and height in mm, one object per stroke and per dot with a
+// stable id. Cairo 1.16 cannot name groups, so each layer's raster, marks (strokes and dots) and texts are
+// painted into Cairo SVG documents of their own, parsed with pugixml (svg_pieces.h), and their elements moved
+// into our document: defs merged (ids renamed per layer, "l3_1", …), the elements of the marks assigned to
+// strokes and dots by the number of Cairo calls each made (paint_layer_marks), and wrapped in
+// <g inkscape:groupmode="layer" inkscape:label="NAME">. Nothing here draws a mesh pattern (Cairo would
+// rasterise the whole page).
+#include <algorithm>
+#include <numeric>
+#include <set>
 #include <string>
-#include <string_view>
 
 #include "core/error.h"
-#include "render/cairo_handles.h"
 #include "render/formats.h"
 #include "render/paint.h"
+#include "render/svg_pieces.h"
 
 namespace siv::render {
 namespace {
 
-std::string number(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-std::string xml_escape(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-// Renames every id Cairo generated, and every reference to one (id="X", url(#X), xlink:href="#X"), to
-// PREFIX + its order of first appearance: ids never collide between layers, and since Cairo numbers some ids
-// from process-wide counters, this also makes the bytes the same on every run.
-std::string rename_ids(std::string_view text, const std::string& prefix, std::map<std::string, int>& names) {
-  static constexpr std::string_view keys[] = {"id=\"", "url(#", "href=\"#"};
-  std::string out;
-  out.reserve(text.size() + text.size() / 16);
-  std::size_t i = 0;
-  while (i < text.size()) {
-    std::size_t best = std::string_view::npos, best_len = 0;
-    for (auto k : keys) {
-      const std::size_t at = text.find(k, i);
-      if (at < best) {
-        best = at;
-        best_len = k.size();
-      }
-    }
-    if (best == std::string_view::npos) {
-      out.append(text.substr(i));
-      break;
-    }
-    out.append(text.substr(i, best + best_len - i));
-    i = best + best_len;
-    std::size_t end = i;
-    while (end < text.size() && text[end] != '"' && text[end] != ')') ++end;
-    const std::string old_name(text.substr(i, end - i));
-    const auto [it, inserted] = names.emplace(old_name, static_cast<int>(names.size()) + 1);
-    out += prefix + std::to_string(it->second);
-    i = end;
-  }
-  return out;
-}
-
-// The parts of one Cairo SVG document: what its <defs> hold, and what its root group <g id="surfaceN"> holds.
-struct SvgPieces {
-  std::string defs, body;
+// The ids of one layer's objects: SLUG-<i> for stroke i, SLUG-dot-<i> for dot i, SLUG-raster, SLUG-text-<i>
+// (all texts: SLUG-texts). SLUG is the layer name as an XML id, made unique in the document.
+struct LayerIds {
+  std::string slug;
+  std::string stroke(std::size_t i) const { return slug + "-" + std::to_string(i); }
+  std::string dot(std::size_t i) const { return slug + "-dot-" + std::to_string(i); }
+  std::string raster() const { return slug + "-raster"; }
+  std::string text(std::size_t i) const { return slug + "-text-" + std::to_string(i); }
+  std::string texts() const { return slug + "-texts"; }
 };
 
-SvgPieces split_cairo_svg(std::string_view doc) {
-  SvgPieces p;
-  const std::size_t defs_open = doc.find("<defs>");
-  const std::size_t defs_close = doc.find("</defs>");
-  if (defs_open != std::string_view::npos && defs_close != std::string_view::npos && defs_close > defs_open)
-    p.defs = std::string(doc.substr(defs_open + 6, defs_close - defs_open - 6));
-  const std::size_t root = doc.find("<g id=\"surface");
-  if (root == std::string_view::npos) {
-    // An empty surface may have no root group at all.
-    if (doc.find("<path") != std::string_view::npos) throw Error("SVG: unexpected structure of Cairo's SVG");
-    return p;
+// The first of SLUG, SLUG-2, SLUG-3, … none of whose object ids is taken (two layers "a/b" and "a-b", or
+// "a" and "a/dot"); records the ids it takes. The layer groups' ids ("layerN") and the defs' ("lN_M") hold no
+// '-', so they never collide with these.
+LayerIds unique_ids(const Layer& layer, std::set<std::string>& taken) {
+  const std::string base = xml_id_slug(layer.name);
+  for (int k = 1;; ++k) {
+    LayerIds ids{k == 1 ? base : base + "-" + std::to_string(k)};
+    std::vector<std::string> all;
+    for (std::size_t i = 0; i < layer.strokes.size(); ++i) all.push_back(ids.stroke(i));
+    for (std::size_t i = 0; i < layer.dots.size(); ++i) all.push_back(ids.dot(i));
+    all.push_back(ids.raster());
+    all.push_back(ids.texts());
+    for (std::size_t i = 0; i < layer.texts.size(); ++i) all.push_back(ids.text(i));
+    if (std::none_of(all.begin(), all.end(), [&](const std::string& id) { return taken.count(id) > 0; })) {
+      taken.insert(all.begin(), all.end());
+      return ids;
+    }
   }
-  const std::size_t body_start = doc.find('>', root);
-  const std::size_t body_end = doc.rfind("</g>");
-  if (body_start == std::string_view::npos || body_end == std::string_view::npos || body_end < body_start)
-    throw Error("SVG: unexpected structure of Cairo's SVG");
-  p.body = std::string(doc.substr(body_start + 1, body_end - body_start - 1));
-  return p;
 }
 
-std::string render_layer_svg(const Drawing& d, std::size_t layer, const RenderOptions& o) {
-  ByteSink sink;
-  SurfacePtr surface(
-      cairo_svg_surface_create_for_stream(write_to_sink, &sink, page_size_pt(d).width, page_size_pt(d).height));
-  check_surface(surface.get(), "SVG");
-  cairo_svg_surface_restrict_to_version(surface.get(), CAIRO_SVG_VERSION_1_1);
-  {
-    ContextPtr cr = make_context(surface.get(), "SVG");
-    paint_layer(cr.get(), d, layer, o);
-    check_context(cr.get(), "SVG");
+// Cairo's elements of the marks, handed to strokes and dots in Drawing order by the count of calls each made.
+void append_marks(pugi::xml_node layer_group, const CairoSvg& marks, const MarkCalls& calls,
+                  const LayerIds& ids, const Layer& layer) {
+  const auto total = static_cast<std::size_t>(std::accumulate(calls.strokes.begin(), calls.strokes.end(), 0) +
+                                              std::accumulate(calls.dots.begin(), calls.dots.end(), 0));
+  if (marks.body.size() != total)
+    throw Error("SVG: layer '" + layer.name + "': Cairo wrote " + std::to_string(marks.body.size()) +
+                " elements for " + std::to_string(total) + " fills and strokes (" +
+                std::to_string(layer.strokes.size()) + " strokes, " + std::to_string(layer.dots.size()) +
+                " dots); its SVG output is not as expected");
+  std::span<const pugi::xml_node> rest(marks.body);
+  for (std::size_t i = 0; i < calls.strokes.size(); ++i) {
+    const auto n = static_cast<std::size_t>(calls.strokes[i]);
+    append_object(layer_group, rest.first(n), ids.stroke(i));
+    rest = rest.subspan(n);
   }
-  finish_surface(surface.get(), "SVG");
-  return std::string(reinterpret_cast<const char*>(sink.bytes.data()), sink.bytes.size());
+  for (std::size_t i = 0; i < calls.dots.size(); ++i) {
+    const auto n = static_cast<std::size_t>(calls.dots[i]);
+    append_object(layer_group, rest.first(n), ids.dot(i));
+    rest = rest.subspan(n);
+  }
 }
 
 }  // namespace
 
 std::vector<std::byte> render_svg(const Drawing& d, const RenderOptions& o) {
-  const std::string w_pt = number(page_size_pt(d).width), h_pt = number(page_size_pt(d).height);
-  std::string defs, body;
+  pugi::xml_document out;
+  pugi::xml_node svg = begin_svg_document(out, d);
+  pugi::xml_node defs = svg.append_child("defs");
+  const PageSizePt page = page_size_pt(d);
   if (o.paint_paper) {
     const int g = static_cast<int>(255 * paper_grey(d.polarity));
-    body += "<rect x=\"0\" y=\"0\" width=\"" + w_pt + "\" height=\"" + h_pt + "\" style=\"fill:rgb(" +
-            std::to_string(g) + "," + std::to_string(g) + "," + std::to_string(g) + ");stroke:none\"/>\n";
+    const std::string grey = std::to_string(g);
+    pugi::xml_node rect = svg.append_child("rect");
+    rect.append_attribute("id").set_value("paper");
+    rect.append_attribute("x").set_value("0");
+    rect.append_attribute("y").set_value("0");
+    rect.append_attribute("width").set_value(svg_number(page.width).c_str());
+    rect.append_attribute("height").set_value(svg_number(page.height).c_str());
+    rect.append_attribute("style").set_value(
+        ("fill:rgb(" + grey + "," + grey + "," + grey + ");stroke:none").c_str());
   }
+  std::set<std::string> taken = {"paper"};
   for (std::size_t i = 0; i < d.layers.size(); ++i) {
-    const std::string prefix = "l" + std::to_string(i + 1) + "-";  // l3-1, l3-2, ...
-    const SvgPieces pieces = split_cairo_svg(render_layer_svg(d, i, o));
-    std::map<std::string, int> names;
-    defs += rename_ids(pieces.defs, prefix, names);
-    body += "<g inkscape:groupmode=\"layer\" id=\"layer" + std::to_string(i + 1) + "\" inkscape:label=\"" +
-            xml_escape(d.layers[i].name) + "\">" + rename_ids(pieces.body, prefix, names) + "</g>\n";
+    const Layer& layer = d.layers[i];
+    const std::string what = "SVG: layer '" + layer.name + "'";
+    const LayerIds ids = unique_ids(layer, taken);
+    const std::string prefix = "l" + std::to_string(i + 1) + "_";  // l3_1, l3_2, ...
+    int next = 1;
+    pugi::xml_node group = append_inkscape_layer(svg, "layer" + std::to_string(i + 1), layer.name);
+
+    if (layer.raster) {
+      const CairoSvg raster = paint_cairo_svg(
+          page, [&](cairo_t* cr) { paint_layer_raster(cr, d, i); }, what);
+      rename_ids(raster, prefix, next);
+      append_defs(defs, raster);
+      append_object(group, raster.body, ids.raster());
+    }
+    MarkCalls calls;
+    const CairoSvg marks = paint_cairo_svg(
+        page, [&](cairo_t* cr) { calls = paint_layer_marks(cr, d, i, o); }, what);
+    rename_ids(marks, prefix, next);
+    append_defs(defs, marks);
+    append_marks(group, marks, calls, ids, layer);
+    if (!layer.texts.empty()) {
+      const CairoSvg texts = paint_cairo_svg(
+          page, [&](cairo_t* cr) { paint_layer_texts(cr, d, i); }, what);
+      rename_ids(texts, prefix, next);
+      append_defs(defs, texts);
+      // One element per line of text, unless Cairo wrote nothing for some (an empty line): then one group.
+      if (texts.body.size() == layer.texts.size()) {
+        for (std::size_t t = 0; t < texts.body.size(); ++t)
+          append_object(group, {&texts.body[t], 1}, ids.text(t));
+      } else {
+        append_object(group, texts.body, ids.texts());
+      }
+    }
   }
-  std::string doc =
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" "
-      "xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" width=\"" +
-      number(d.width_mm) + "mm\" height=\"" + number(d.height_mm) + "mm\" viewBox=\"0 0 " + w_pt + " " + h_pt +
-      "\" version=\"1.1\">\n";
-  if (!defs.empty()) doc += "<defs>" + defs + "</defs>\n";
-  doc += body + "</svg>\n";
-  std::vector<std::byte> out(doc.size());
-  std::memcpy(out.data(), doc.data(), doc.size());
-  return out;
+  if (!defs.first_child()) svg.remove_child(defs);
+  return save_svg(out);
 }
 
 }  // namespace siv::render

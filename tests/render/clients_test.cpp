@@ -37,7 +37,8 @@ void check_against_cairo(const siv::Drawing& d, const std::string& name) {
       {"pdftoppm", siv::test::rasterise_pdf(dir / (name + ".pdf"), 150, 300, 225), {2.5, 50}},
       {"rsvg-convert", siv::test::rasterise_svg(dir / (name + ".svg"), 300, 225), {0.3, 6}},
       {"gs (PS)", siv::test::rasterise_ps(dir / (name + ".ps"), 150, false), {3.0, 60}},
-      {"gs (EPS)", siv::test::rasterise_ps(dir / (name + ".eps"), 150, true), {3.0, 60}},
+      {"gs (EPS)", siv::test::rasterise_ps(dir / (name + ".eps"), 150, true, d.width_mm * siv::kPtPerMm,
+                                           d.height_mm * siv::kPtPerMm), {3.0, 60}},
   };
   for (const Case& c : cases) {
     const auto diff = siv::test::compare(c.image, cairo);

@@ -87,13 +87,14 @@ TEST_CASE("SVG has one named Inkscape layer per Drawing layer, mm units and uniq
   d.layers.push_back({"empty & <odd> \"name\"", {}, {}, {}, {}});
   const std::string svg = as_text(siv::render::render_drawing(d, Format::Svg));
   CHECK(svg.find("width=\"50.8mm\" height=\"38.1mm\" viewBox=\"0 0 144 108") != std::string::npos);
-  const std::regex layer_re("<g inkscape:groupmode=\"layer\" id=\"layer[0-9]+\" inkscape:label=\"([^\"]*)\">");
+  // (an empty layer is written <g ... />)
+  const std::regex layer_re("<g inkscape:groupmode=\"layer\" id=\"layer[0-9]+\" inkscape:label=\"([^\"]*)\" ?/?>");
   std::vector<std::string> labels;
   for (auto it = std::sregex_iterator(svg.begin(), svg.end(), layer_re); it != std::sregex_iterator(); ++it)
     labels.push_back((*it)[1]);
   REQUIRE(labels.size() == d.layers.size());
   for (std::size_t i = 0; i + 1 < d.layers.size(); ++i) CHECK(labels[i] == d.layers[i].name);
-  CHECK(labels.back() == "empty &amp; &lt;odd&gt; &quot;name&quot;");
+  CHECK(labels.back() == "empty &amp; &lt;odd> &quot;name&quot;");  // pugixml: '>' needs no escape in attributes
   // Every id unique; every reference resolves.
   std::set<std::string> ids;
   const std::regex id_re("id=\"([^\"]+)\"");
@@ -124,12 +125,25 @@ TEST_CASE("PS bytes are identical across runs, with no raster fallback", "[rende
   CHECK(count(text, "/ImageType 1") == 1);  // only the shading raster: opaque greys never fall back to images
 }
 
-TEST_CASE("EPS bounding box is the page with paper, and tight around the ink without", "[render][eps]") {
+TEST_CASE("EPS bounding box is tight around the ink (the page only with black paper)", "[render][eps]") {
   const auto dir = siv::test::render_scratch("eps_bbox");
-  siv::render::write_drawing(siv::test::skull_phantom(), dir / "page.eps");
+  siv::render::write_drawing(siv::test::skull_phantom(siv::Polarity::WhiteOnBlack), dir / "page.eps");
   const std::string page = as_text(siv::read_file(dir / "page.eps"));
   CHECK(page.rfind("%!PS-Adobe-3.0 EPSF-3.0\n", 0) == 0);
-  CHECK(page.find("%%BoundingBox: 0 0 144 108\n") != std::string::npos);
+  CHECK(page.find("%%BoundingBox: 0 0 144 108\n%%HiResBoundingBox: 0.000 0.000 144.000 108.000\n") !=
+        std::string::npos);
+  // Black on white: the white paper is not painted, and both boxes are the ink's, within 1 pt of what
+  // Ghostscript's bbox device measures.
+  siv::render::write_drawing(siv::test::skull_phantom(), dir / "ink.eps");
+  const std::string ink = as_text(siv::read_file(dir / "ink.eps"));
+  std::smatch hi;
+  REQUIRE(std::regex_search(ink, hi, std::regex("%%HiResBoundingBox: ([-0-9.]+) ([-0-9.]+) ([-0-9.]+) ([-0-9.]+)\n")));
+  const auto gs_ink = siv::test::run_command("gs -q -dSAFER -dBATCH -dNOPAUSE -r720 -sDEVICE=bbox " + siv::test::quote(dir / "ink.eps"));
+  std::smatch gi;
+  INFO(gs_ink.output);
+  REQUIRE(std::regex_search(gs_ink.output, gi, std::regex("%%HiResBoundingBox: ([-0-9.]+) ([-0-9.]+) ([-0-9.]+) ([-0-9.]+)")));
+  for (int k = 1; k <= 4; ++k) CHECK(std::stod(hi[k]) == Approx(std::stod(gi[k])).margin(1.0));
+  CHECK(std::stod(hi[3]) - std::stod(hi[1]) < 140);  // tighter than the 144 pt page
 
   // One dot of radius 5 pt centred at (40, 30) pt from the top-left: ink box [35, 45] x [73, 83] in PS (y up).
   siv::Drawing d;

@@ -8,6 +8,7 @@
 #include "render/render.h"
 #include "support/clients.h"
 #include "support/phantom_drawings.h"
+#include "support/sample_ct_drawings.h"
 
 namespace {
 
@@ -89,4 +90,31 @@ TEST_CASE("PDF carries Title, Subject and Creator", "[render][pdf]") {
   // The same drawing and options give the same bytes (qpdf's deterministic /ID).
   CHECK(siv::render::render_drawing(siv::test::skull_phantom(), siv::render::Format::Pdf, o) ==
         siv::read_file(dir / "skull.pdf"));
+}
+
+TEST_CASE("The outline preset's varying-width strokes reach the PDF as cubic Beziers", "[render][pdf][sample_ct]") {
+  const auto dir = siv::test::render_scratch("pdf_beziers");
+  const siv::Drawing d = siv::test::sample_ct_drawing("outline", 1024);
+  std::size_t centre_nodes = 0, strokes = 0;
+  for (const auto& layer : d.layers)
+    for (const auto& s : layer.strokes) {
+      centre_nodes += s.nodes.size();
+      ++strokes;
+    }
+  REQUIRE(strokes > 20);
+  siv::render::write_drawing(d, dir / "outline.pdf");
+  const std::string text = qdf_text(dir / "outline.pdf");
+  auto ops = [&](const char* op) {
+    const std::regex re(std::string(R"((?:^|\s))") + op + R"((?=\s))");
+    return static_cast<std::size_t>(std::distance(std::sregex_iterator(text.begin(), text.end(), re), std::sregex_iterator()));
+  };
+  const std::size_t moves = ops("m"), lines = ops("l"), curves = ops("c");
+  const std::size_t nodes = moves + lines + curves;
+  INFO("strokes " << strokes << ", centre-line nodes " << centre_nodes << "; PDF: " << moves << " m, " << lines
+                  << " l, " << curves << " c");
+  WARN("outline preset at 1024 px: " << strokes << " strokes, " << centre_nodes << " centre nodes -> " << moves
+                                     << " m, " << lines << " l, " << curves << " c (" << double(nodes) / centre_nodes
+                                     << "x)");
+  CHECK(curves >= lines);           // at least half of the segments are cubics
+  CHECK(nodes <= 3 * centre_nodes);  // at most 3x the centre lines' nodes
 }

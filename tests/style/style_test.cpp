@@ -195,7 +195,7 @@ TEST_CASE("A style written to JSON reads back equal", "[style]") {
     for (const char* key :
          {"format", "version", "page", "background", "gbuffer", "light", "shading", "labels"})
       CHECK(j.contains(key));
-    CHECK(j["page"].size() == 4);
+    CHECK(j["page"].size() == 5);
     CHECK(j["gbuffer"].size() == 8);
     CHECK(j["light"].size() == 8);
     CHECK(j["labels"]["default"].contains("draw"));

@@ -91,12 +91,16 @@ GreyImage rasterise_svg(const std::filesystem::path& svg, int width, int height)
   return read_png(out);
 }
 
-GreyImage rasterise_ps(const std::filesystem::path& ps, double dpi, bool eps) {
+GreyImage rasterise_ps(const std::filesystem::path& ps, double dpi, bool eps, double page_w_pt, double page_h_pt) {
   // gs's own antialiasing is 4-bit and thickens thin lines (any-part-of-pixel fills); rasterise at 4x without
   // it and average 4 x 4 blocks, so the comparison measures geometry rather than gs's antialiasing.
   const auto out = ps.parent_path() / (ps.stem().string() + (eps ? "_eps_gs.png" : "_ps_gs.png"));
   const auto big = ps.parent_path() / (ps.stem().string() + (eps ? "_eps_gs4x.png" : "_ps_gs4x.png"));
-  run_or_throw("gs", std::string("gs -q -dSAFER -dBATCH -dNOPAUSE -sDEVICE=pnggray ") + (eps ? "-dEPSCrop " : "") +
+  const bool on_page = eps && page_w_pt > 0 && page_h_pt > 0;
+  const std::string media = on_page ? "-dDEVICEWIDTHPOINTS=" + std::to_string(page_w_pt) +
+                                          " -dDEVICEHEIGHTPOINTS=" + std::to_string(page_h_pt) + " -dFIXEDMEDIA "
+                                    : std::string(eps ? "-dEPSCrop " : "");
+  run_or_throw("gs", std::string("gs -q -dSAFER -dBATCH -dNOPAUSE -sDEVICE=pnggray ") + media +
                          "-r" + std::to_string(std::lround(4 * dpi)) + " -sOutputFile=" + quote(big) + " " + quote(ps));
   const GreyImage hi = read_png(big);
   GreyImage lo{hi.width / 4, hi.height / 4, {}};

@@ -31,7 +31,10 @@ std::filesystem::path render_scratch(const std::string& name);
 // (PDF: pdftoppm; SVG: rsvg-convert; PS/EPS: gs at 4x without antialiasing, averaged over 4 x 4 blocks). Throws if the client fails.
 GreyImage rasterise_pdf(const std::filesystem::path& pdf, double dpi, int width, int height);
 GreyImage rasterise_svg(const std::filesystem::path& svg, int width, int height);
-GreyImage rasterise_ps(const std::filesystem::path& ps, double dpi, bool eps);
+// An EPS is cropped to its %%BoundingBox, unless a page (pt) is given: then it is drawn on that page, where
+// its coordinates put it (SIV's EPS of black on white is cropped to the ink).
+GreyImage rasterise_ps(const std::filesystem::path& ps, double dpi, bool eps, double page_w_pt = 0,
+                       double page_h_pt = 0);
 
 // The names of the files in `dir`, sorted.
 std::vector<std::string> list_dir_names(const std::filesystem::path& dir);
