@@ -1,5 +1,6 @@
-// The light map (thesis 6.3): Phong lighting of the G-buffer hits by one white light at infinity (equation 6.1)
-// and the separable, mask-normalised Gaussian blur of it (6.3.2, equation 6.4).
+// The light map (thesis 6.3): Phong lighting of the G-buffer hits by one white key light at infinity (equation
+// 6.1) with our wrap term and fill light, and the separable, mask-normalised Gaussian blur of it (6.3.2,
+// equation 6.4), optionally restricted to connected surfaces (issue 19: no halos across occlusions).
 #include "light/light_map.h"
 
 #include <algorithm>
@@ -101,6 +102,8 @@ LightMap compute_light_map(const GBuffers& gbuffers, const Camera& camera, const
 
   // The constant vectors: toward the light, the view direction (camera z) and, for perspective, the eye.
   const Eigen::Vector3d l = light_direction(camera, params.theta_deg, params.phi_deg);
+  const Eigen::Vector3d l_fill = light_direction(camera, params.fill_theta_deg, params.phi_deg + params.fill_phi_offset_deg);
+  const double wrap = params.wrap;
   const Eigen::Vector3d forward = (camera.world_from_camera.normalized() * Eigen::Vector3d::UnitZ()).normalized();
   const Eigen::Vector3d eye_mm = camera.centre_mm - forward * camera.distance_mm;
 
@@ -122,9 +125,9 @@ LightMap compute_light_map(const GBuffers& gbuffers, const Camera& camera, const
     return (1 - params.value_weight) + params.value_weight * t;
   };
 
-  // I = V (k_a + k_d max(0, n.l) + k_s max(0, r.v)^e) with r = 2 (n.l) n - l, the light's mirror direction.
-  // The specular term is dropped where n.l <= 0: a surface facing away from the light has no highlight
-  // (the plain formula would put one on the dark side, where r.v can be positive).
+  // I = V (k_a + k_d max(0, (n.l + w) / (1 + w)) + k_s max(0, r.v)^e + k_f max(0, n.l_f)) with r = 2 (n.l) n - l,
+  // the key's mirror direction. The specular term is dropped where n.l <= 0: a surface facing away from the
+  // light has no highlight (the plain formula would put one on the dark side, where r.v can be positive).
   LightMap map;
   map.raw = Image<float>(width, height, 0.0f);
   Image<std::uint8_t> hit_mask(width, height, 0);
@@ -139,8 +142,9 @@ LightMap compute_light_map(const GBuffers& gbuffers, const Camera& camera, const
         if (n_len > 0 && std::isfinite(n_len)) {
           const Eigen::Vector3d n = n_raw / n_len;
           const double n_dot_l = n.dot(l);
+          intensity += params.diffuse * std::max(0.0, (n_dot_l + wrap) / (1 + wrap));
+          if (params.fill > 0) intensity += params.fill * std::max(0.0, n.dot(l_fill));
           if (n_dot_l > 0) {
-            intensity += params.diffuse * n_dot_l;
             if (params.specular > 0) {
               Eigen::Vector3d v = -forward;
               if (uses_position) {
@@ -157,8 +161,143 @@ LightMap compute_light_map(const GBuffers& gbuffers, const Camera& camera, const
         map.raw(x, y) = static_cast<float>(std::clamp(value_factor(x, y) * intensity, 0.0, 1.0));
       }
   });
-  map.blurred = gaussian_blur(map.raw, params.blur_sigma_px, &hit_mask);
+  map.blurred = params.blur_stops_at_edges
+                    ? edge_aware_blur(map.raw, params.blur_sigma_px, gbuffers, surface_links(gbuffers, camera))
+                    : gaussian_blur(map.raw, params.blur_sigma_px, &hit_mask);
   return map;
+}
+
+LightParams illustrators_light() {
+  LightParams p;
+  p.wrap = 0.15;
+  p.fill = 0.2;
+  p.blur_stops_at_edges = true;
+  return p;
+}
+
+SurfaceLinks surface_links(const GBuffers& g, const Camera& camera) {
+  const int width = g.width(), height = g.height();
+  if (!same_size(g.normal, width, height) || !same_size(g.depth_mm, width, height))
+    throw Error("surface_links: the normal or depth buffer does not have the label buffer's size");
+  // The tolerances of the doc comment: a depth step of 2 px plus twice the slope the normals predict, the
+  // slope capped where the normal is within 3 degrees of edge-on, and normals within 60 degrees.
+  constexpr double kStepFloorPx = 2, kSlopeSlack = 2, kMinNormalZ = 0.05, kMinCos = 0.5;
+  const double px_mm = mm_per_px(camera);
+  const Eigen::Matrix3f camera_from_world = camera.world_from_camera.normalized().toRotationMatrix().transpose().cast<float>();
+
+  // Unit camera-space normals (zero where missing or not finite).
+  Image<Eigen::Vector3f> n_cam(width, height, Eigen::Vector3f::Zero());
+  for_row_tiles(width, height, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < width; ++x) {
+        if (!g.is_hit(x, y)) continue;
+        const Eigen::Vector3f n = g.normal(x, y);
+        const float len = n.norm();
+        if (len > 0 && std::isfinite(len)) n_cam(x, y) = camera_from_world * (n / len);
+      }
+  });
+  const auto linked = [&](int xa, int ya, int xb, int yb, int axis) {
+    if (!g.is_hit(xa, ya) || !g.is_hit(xb, yb) || g.label(xa, ya) != g.label(xb, yb)) return false;
+    const Eigen::Vector3f &na = n_cam(xa, ya), &nb = n_cam(xb, yb);
+    if (na.isZero() || nb.isZero() || na.dot(nb) < kMinCos) return false;
+    const double da = g.depth_mm(xa, ya), db = g.depth_mm(xb, yb);
+    if (!std::isfinite(da) || !std::isfinite(db)) return false;
+    const auto slope = [&](const Eigen::Vector3f& n) {
+      return std::abs(n[axis]) / std::max<double>(std::abs(n.z()), kMinNormalZ);
+    };
+    return std::abs(da - db) <= (kStepFloorPx + kSlopeSlack * std::min(slope(na), slope(nb))) * px_mm;
+  };
+  SurfaceLinks links{Image<std::uint8_t>(width, height, 0), Image<std::uint8_t>(width, height, 0)};
+  for_row_tiles(width, height, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < width; ++x) {
+        if (x + 1 < width) links.right(x, y) = linked(x, y, x + 1, y, 0) ? 1 : 0;
+        if (y + 1 < height) links.down(x, y) = linked(x, y, x, y + 1, 1) ? 1 : 0;
+      }
+  });
+  return links;
+}
+
+Image<float> edge_aware_blur(const Image<float>& image, double sigma_px, const GBuffers& g, const SurfaceLinks& links) {
+  if (!std::isfinite(sigma_px) || sigma_px < 0)
+    throw Error("edge_aware_blur: sigma_px must be a finite number >= 0, not " + std::to_string(sigma_px));
+  const int width = image.width(), height = image.height();
+  if (!same_size(g.label, width, height) || !same_size(links.right, width, height) ||
+      !same_size(links.down, width, height))
+    throw Error("edge_aware_blur: the image is " + std::to_string(width) + " x " + std::to_string(height) +
+                ", the G-buffers or links are not");
+  Image<float> out(width, height, 0.0f);
+  if (sigma_px == 0) {
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x)
+        if (g.is_hit(x, y)) out(x, y) = image(x, y);
+    return out;
+  }
+  const std::vector<float> g_half = gaussian_half_kernel(sigma_px, std::max(width, height));
+  const int radius = static_cast<int>(g_half.size()) - 1;
+  const auto tap = [&](int k) { return g_half[static_cast<std::size_t>(std::abs(k))]; };
+  // The joint bilateral weight on the normals: exp(-(1 - n_a . n_b) / s^2) ~ exp(-angle^2 / (2 s^2)), s the
+  // normal sigma of the doc comment (20 degrees, in radians). Unit normals; a missing one weighs 1.
+  constexpr double kNormalSigmaRad = 20 * kPi / 180;
+  constexpr float kInvS2 = static_cast<float>(1 / (kNormalSigmaRad * kNormalSigmaRad));
+  Image<Eigen::Vector3f> unit(width, height, Eigen::Vector3f::Zero());
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const Eigen::Vector3f n = g.normal(x, y);
+      const float len = n.norm();
+      if (g.is_hit(x, y) && len > 0 && std::isfinite(len)) unit(x, y) = n / len;
+    }
+  const auto range = [&](int xa, int ya, int xb, int yb) {
+    const Eigen::Vector3f &a = unit(xa, ya), &b = unit(xb, yb);
+    if (a.isZero() || b.isZero()) return 1.0f;
+    return std::exp(-(1.0f - a.dot(b)) * kInvS2);
+  };
+
+  // Horizontal pass: each row falls into runs of linked pixels; a pixel sums the taps of its own run.
+  Image<float> horizontal(width, height, 0.0f);
+  for_row_tiles(width, height, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y) {
+      int start = 0;
+      for (int x = 0; x < width; ++x) {
+        if (x > 0 && !links.right(x - 1, y)) start = x;
+        if (!g.is_hit(x, y)) continue;
+        int end = x;
+        while (end + 1 < width && end - x < radius && links.right(end, y)) ++end;
+        const int lo = std::max(-radius, start - x), hi = end - x;
+        float num = 0, den = 0;
+        for (int k = lo; k <= hi; ++k) {
+          const float w = tap(k) * range(x, y, x + k, y);
+          num += w * image(x + k, y);
+          den += w;
+        }
+        horizontal(x, y) = num / den;
+      }
+    }
+  });
+
+  // Vertical pass on the horizontal result: the run's extent up and down from each pixel, capped at the
+  // radius, swept a row at a time.
+  Image<std::int16_t> up(width, height, 0), down(width, height, 0);
+  for (int y = 1; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      up(x, y) = links.down(x, y - 1) ? static_cast<std::int16_t>(std::min(radius, up(x, y - 1) + 1)) : 0;
+  for (int y = height - 2; y >= 0; --y)
+    for (int x = 0; x < width; ++x)
+      down(x, y) = links.down(x, y) ? static_cast<std::int16_t>(std::min(radius, down(x, y + 1) + 1)) : 0;
+  for_row_tiles(width, height, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < width; ++x) {
+        if (!g.is_hit(x, y)) continue;
+        float num = 0, den = 0;
+        for (int k = -up(x, y); k <= down(x, y); ++k) {
+          const float w = tap(k) * range(x, y, x, y + k);
+          num += w * horizontal(x, y + k);
+          den += w;
+        }
+        out(x, y) = num / den;
+      }
+  });
+  return out;
 }
 
 Image<float> gaussian_blur(const Image<float>& image, double sigma_px, const Image<std::uint8_t>* mask) {
@@ -235,6 +374,10 @@ void check_light_params(const LightParams& p, const std::filesystem::path& file,
   require_in(p.specular_exponent, 1, 1000, file, where + ".specular_exponent");
   require_in(p.value_weight, 0, 1, file, where + ".value_weight");
   require_in(p.blur_sigma_px, 0, 64, file, where + ".blur_sigma_px");
+  require_in(p.wrap, 0, 1, file, where + ".wrap");
+  require_in(p.fill, 0, 10, file, where + ".fill");
+  require_in(p.fill_theta_deg, 0, 180, file, where + ".fill_theta_deg");
+  require_in(p.fill_phi_offset_deg, -360, 360, file, where + ".fill_phi_offset_deg");
 }
 
 }  // namespace siv

@@ -132,14 +132,18 @@ void read_light(const Reader& r, const json& v, Style& s) {
   r.expect_object(v, "light");
   r.only_keys(v, "light",
               {"theta_deg", "phi_deg", "ambient", "diffuse", "specular", "specular_exponent", "value_weight",
-               "blur_sigma_mm"});
+               "blur_sigma_mm", "wrap", "fill", "fill_theta_deg", "fill_phi_offset_deg", "blur_stops_at_edges"});
   LightParams& l = s.light;
   const std::pair<const char*, double*> fields[] = {
       {"theta_deg", &l.theta_deg},       {"phi_deg", &l.phi_deg},
       {"ambient", &l.ambient},           {"diffuse", &l.diffuse},
       {"specular", &l.specular},         {"specular_exponent", &l.specular_exponent},
-      {"value_weight", &l.value_weight}, {"blur_sigma_mm", &s.light_blur_sigma_mm}};
+      {"value_weight", &l.value_weight}, {"blur_sigma_mm", &s.light_blur_sigma_mm},
+      {"wrap", &l.wrap},                 {"fill", &l.fill},
+      {"fill_theta_deg", &l.fill_theta_deg}, {"fill_phi_offset_deg", &l.fill_phi_offset_deg}};
   for (const auto& [key, field] : fields) r.read_number(v, "light", key, *field);
+  if (const json* b = Reader::optional(v, "blur_stops_at_edges"))
+    l.blur_stops_at_edges = r.boolean(*b, "light.blur_stops_at_edges");
   check_light_params(l, r.file, "light");
   require_in(s.light_blur_sigma_mm, 0, 20, r.file, "light.blur_sigma_mm");
 }
@@ -610,7 +614,10 @@ nlohmann::json style_to_json(const Style& s) {
   j["light"] = {{"theta_deg", s.light.theta_deg},       {"phi_deg", s.light.phi_deg},
                 {"ambient", s.light.ambient},           {"diffuse", s.light.diffuse},
                 {"specular", s.light.specular},         {"specular_exponent", s.light.specular_exponent},
-                {"value_weight", s.light.value_weight}, {"blur_sigma_mm", s.light_blur_sigma_mm}};
+                {"value_weight", s.light.value_weight}, {"blur_sigma_mm", s.light_blur_sigma_mm},
+                {"wrap", s.light.wrap},                 {"fill", s.light.fill},
+                {"fill_theta_deg", s.light.fill_theta_deg}, {"fill_phi_offset_deg", s.light.fill_phi_offset_deg},
+                {"blur_stops_at_edges", s.light.blur_stops_at_edges}};
   j["shading"] = {{"shade_maximum", s.shading.shade_maximum}};
   const OutlineGlobalParams& o = s.outline;
   j["outline"] = {{"silhouettes", o.silhouettes},

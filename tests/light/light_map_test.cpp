@@ -350,3 +350,173 @@ TEST_CASE("gaussian_blur refuses a bad sigma or a mask of the wrong size", "[lig
   const siv::Image<float> out = siv::gaussian_blur(image, 1e6);
   for (float v : out.pixels()) REQUIRE(v == Approx(1).margin(1e-6));
 }
+
+// Issue 19: lighting as illustrators light, and the blur that keeps to each surface.
+
+namespace {
+
+// An orthographic sphere of radius r px filling an n x n image, seen by the anterior camera: analytic normals
+// (camera-space (cx, cy, -sqrt(1 - cx^2 - cy^2)) rotated to world), depth 100 - r_mm sqrt(...) in mm.
+siv::GBuffers sphere_gbuffers(int n, double r_px, const siv::Camera& camera) {
+  siv::GBuffers g = no_hits(n, n);
+  const double c = n / 2.0, px_mm = siv::mm_per_px(camera);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const double cx = (x + 0.5 - c) / r_px, cy = (y + 0.5 - c) / r_px, s2 = cx * cx + cy * cy;
+      if (s2 >= 1) continue;
+      const double cz = -std::sqrt(1 - s2);
+      set_hit(g, x, y, camera.world_from_camera * Eigen::Vector3d(cx, cy, cz));
+      g.depth_mm(x, y) = static_cast<float>(100 + cz * r_px * px_mm);
+    }
+  return g;
+}
+
+siv::Camera sized(siv::Camera c, int n) {
+  c.width_px = c.height_px = n;
+  c.extent_mm = n;  // 1 mm per px
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("The fill light gives the shadow side of a sphere a gradient toward its far contour", "[light][fill]") {
+  const int n = 101;
+  const siv::Camera camera = sized(anterior_camera(), n);
+  const siv::GBuffers g = sphere_gbuffers(n, 48, camera);
+  siv::LightParams p = no_blur();  // key from the image's left (theta 90, phi 0); its shadow is the right half
+  p.ambient = 0.1;
+  p.diffuse = 0.9;
+  const siv::LightMap thesis = siv::compute_light_map(g, camera, p);
+  p.fill = 0.3;
+  p.wrap = 0.15;
+  const siv::LightMap lit = siv::compute_light_map(g, camera, p);
+
+  // Along the horizontal through the centre, the shadow side (the key's wrapped term is 0 where
+  // s = n_x > wrap) is one flat ambient plateau with the thesis's light ...
+  const int y = n / 2;
+  std::vector<float> shadow_thesis, shadow_lit;
+  for (int x = 0; x < n; ++x) {
+    if (!g.is_hit(x, y)) continue;
+    const double s = (x + 0.5 - n / 2.0) / 48;
+    if (s <= 0.2) continue;
+    shadow_thesis.push_back(thesis.raw(x, y));
+    shadow_lit.push_back(lit.raw(x, y));
+  }
+  REQUIRE(shadow_lit.size() > 20);
+  const auto [t_lo, t_hi] = std::minmax_element(shadow_thesis.begin(), shadow_thesis.end());
+  REQUIRE(*t_hi - *t_lo < 1e-6);
+  REQUIRE(*t_lo == Approx(0.1).margin(1e-6));
+  // ... and with the fill it never darkens toward the contour, and the rim is lit well above the core shadow.
+  for (std::size_t i = 1; i < shadow_lit.size(); ++i) REQUIRE(shadow_lit[i] >= shadow_lit[i - 1] - 1e-6f);
+  REQUIRE(shadow_lit.back() - shadow_lit.front() > 0.15);
+  REQUIRE(shadow_lit.front() == Approx(0.1).margin(0.02));  // the core shadow stays dark
+  // The lit side is unchanged by the fill (it faces away from it) where the key still lights it fully.
+  REQUIRE(lit.raw(n / 2 - 30, y) == Approx(std::min(1.0, 0.1 + 0.9 * (30.0 / 48 + 0.15) / 1.15)).margin(1e-5));
+}
+
+TEST_CASE("wrap moves the terminator past 90 degrees and keeps the light monotone in n.l", "[light][fill]") {
+  siv::Camera camera;  // identity: the image's left is world -x
+  siv::GBuffers g = no_hits(5, 1);
+  const double angles[] = {0, 60, 90, 100, 120};  // angle between normal and light, degrees
+  for (int i = 0; i < 5; ++i) {
+    const double a = angles[i] * 3.14159265358979323846 / 180;
+    set_hit(g, i, 0, Eigen::Vector3d(-std::cos(a), 0, -std::sin(a)));
+  }
+  siv::LightParams p = no_blur();
+  p.ambient = 0;
+  p.diffuse = 1;
+  p.wrap = 0.25;
+  const siv::LightMap m = siv::compute_light_map(g, camera, p);
+  REQUIRE(m.raw(0, 0) == Approx(1).margin(1e-6));
+  REQUIRE(m.raw(2, 0) == Approx(0.25 / 1.25).margin(1e-6));  // at 90 degrees, lit by the wrap
+  REQUIRE(m.raw(3, 0) > 0);                                  // 100 degrees: still lit
+  REQUIRE(m.raw(4, 0) == 0);                                 // 120 degrees: cos = -0.5 < -wrap
+  for (int i = 1; i < 5; ++i) REQUIRE(m.raw(i, 0) < m.raw(i - 1, 0));
+}
+
+TEST_CASE("The edge-aware blur leaves a depth step's two sides apart", "[light][blur][edges]") {
+  const int n = 40;
+  const siv::Camera camera = sized(anterior_camera(), n);
+  const Eigen::Vector3d toward_viewer = camera.world_from_camera * Eigen::Vector3d(0, 0, -1);
+  siv::GBuffers g = no_hits(n, n);
+  siv::Image<float> light(n, n, 0.0f);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      set_hit(g, x, y, toward_viewer);
+      const bool is_near = x < n / 2;  // a facing plane in front of another, 20 mm (20 px) behind
+      g.depth_mm(x, y) = is_near ? 100.0f : 120.0f;
+      light(x, y) = is_near ? 0.9f : 0.2f;
+    }
+  const double sigma = 3;
+  const siv::Image<float> plain = siv::gaussian_blur(light, sigma);
+  const siv::Image<float> kept = siv::edge_aware_blur(light, sigma, g, siv::surface_links(g, camera));
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) REQUIRE(kept(x, y) == Approx(light(x, y)).margin(1e-6));
+  // The plain blur mixes them at the step (the halo the edge-aware one removes).
+  REQUIRE(plain(n / 2 - 1, n / 2) < 0.9f - 0.2f);
+  REQUIRE(plain(n / 2, n / 2) > 0.2f + 0.2f);
+
+  // The same for a label boundary at one depth.
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      g.depth_mm(x, y) = 100;
+      if (x >= n / 2) g.label(x, y) = 2;
+    }
+  const siv::Image<float> by_label = siv::edge_aware_blur(light, sigma, g, siv::surface_links(g, camera));
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) REQUIRE(by_label(x, y) == Approx(light(x, y)).margin(1e-6));
+}
+
+TEST_CASE("The edge-aware blur blurs a steep smooth surface as the plain blur does", "[light][blur][edges]") {
+  // A plane tilted 75 degrees about the image's vertical: depth grows 3.7 mm per px, as its normals predict.
+  const int n = 32;
+  const siv::Camera camera = sized(anterior_camera(), n);
+  const double a = 75 * 3.14159265358979323846 / 180;
+  const Eigen::Vector3d normal = camera.world_from_camera * Eigen::Vector3d(-std::sin(a), 0, -std::cos(a));
+  siv::GBuffers g = no_hits(n, n);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      set_hit(g, x, y, normal);
+      g.depth_mm(x, y) = static_cast<float>(100 + x * std::tan(a));
+    }
+  const siv::SurfaceLinks links = siv::surface_links(g, camera);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      if (x + 1 < n) REQUIRE(links.right(x, y) == 1);
+      if (y + 1 < n) REQUIRE(links.down(x, y) == 1);
+    }
+  const siv::Image<float> image = random_image(n, n, 3);
+  const siv::Image<float> plain = siv::gaussian_blur(image, 2.0);
+  const siv::Image<float> aware = siv::edge_aware_blur(image, 2.0, g, links);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) REQUIRE(aware(x, y) == Approx(plain(x, y)).margin(1e-5));
+}
+
+TEST_CASE("The light map's blur follows blur_stops_at_edges", "[light][blur][edges]") {
+  const int n = 101;
+  const siv::Camera camera = sized(anterior_camera(), n);
+  siv::GBuffers g = sphere_gbuffers(n, 30, camera);
+  // A second, facing plane far behind the sphere: its pixels next to the sphere's rim must keep their light.
+  const Eigen::Vector3d toward_viewer = camera.world_from_camera * Eigen::Vector3d(0, 0, -1);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      if (!g.is_hit(x, y)) {
+        set_hit(g, x, y, toward_viewer);
+        g.depth_mm(x, y) = 300;
+      }
+  siv::LightParams p;  // key from the left, raking: the plane behind is lit at ambient + 0 = 0.15
+  p.blur_sigma_px = 2;
+  p.blur_stops_at_edges = true;
+  const siv::LightMap kept = siv::compute_light_map(g, camera, p);
+  p.blur_stops_at_edges = false;
+  const siv::LightMap plain = siv::compute_light_map(g, camera, p);
+  float kept_shift = 0, plain_shift = 0;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      if (g.depth_mm(x, y) == 300) {
+        kept_shift = std::max(kept_shift, std::abs(kept.blurred(x, y) - kept.raw(x, y)));
+        plain_shift = std::max(plain_shift, std::abs(plain.blurred(x, y) - plain.raw(x, y)));
+      }
+  REQUIRE(kept_shift < 1e-6f);
+  REQUIRE(plain_shift > 0.1f);
+}

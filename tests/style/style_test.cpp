@@ -197,7 +197,7 @@ TEST_CASE("A style written to JSON reads back equal", "[style]") {
       CHECK(j.contains(key));
     CHECK(j["page"].size() == 5);
     CHECK(j["gbuffer"].size() == 8);
-    CHECK(j["light"].size() == 8);
+    CHECK(j["light"].size() == 13);
     CHECK(j["labels"]["default"].contains("draw"));
     CHECK(j["labels"]["default"].contains("shading"));
   }
