@@ -25,9 +25,22 @@ std::string format_value(double v) {
 int run_info(const InfoArgs& args) {
   const VolumeReadParams params = make_read_params(args.input);
   const auto format = params.raw ? std::optional<VolumeFormat>(VolumeFormat::Raw) : detect_volume_format(args.volume);
+  if (format == VolumeFormat::Dicom) {
+    // A DICOM folder: its series first; the volume only when the choice is clear.
+    const auto series = list_dicom_series(args.volume);
+    std::cout << "file:      " << args.volume << " (DICOM, " << series.size() << " series)\n"
+              << describe_dicom_series(series);
+    if (series.size() > 1 && params.dicom.series.empty()) {
+      std::cout << "pick a series with --series NUMBER or --series UID to see its volume\n";
+      return 0;
+    }
+  }
   const Volume v = read_volume(args.volume, params);
   const ValueRange range = value_range(v);
-  std::cout << "file:      " << args.volume << (format ? " (" + std::string(to_string(*format)) + ")" : "") << "\n";
+  if (format == VolumeFormat::Dicom)
+    std::cout << "series:    " << (params.dicom.series.empty() ? "the only one" : params.dicom.series) << "\n";
+  else
+    std::cout << "file:      " << args.volume << (format ? " (" + std::string(to_string(*format)) + ")" : "") << "\n";
   std::cout << describe(v);
   const std::string unit = v.unit.empty() ? "" : " " + v.unit;
   std::cout << "range:     " << format_value(range.min) << " .. " << format_value(range.max) << unit;
@@ -64,12 +77,14 @@ int run_info(const InfoArgs& args) {
 void add_info_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<InfoArgs>();
   CLI::App* cmd = app.add_subcommand("info", "Print a volume's size, type, geometry, value range and histogram");
-  cmd->add_option("VOLUME", args->volume, "Volume file, slice folder or slice pattern (default: the sample CT)");
+  cmd->add_option("VOLUME", args->volume,
+                  "Volume file, DICOM folder, DICOMDIR or file, slice folder or slice pattern (default: the sample CT)");
   cmd->add_option("--bins", args->bins, "Histogram bins (default 16)");
   add_volume_input_options(*cmd, args->input);
   cmd->footer(
       "Examples:\n"
       "  siv info share/sample/cranium.nrrd\n"
+      "  siv info dicom/ --series 2\n"
       "  siv info scan.raw --raw-size 256,256,108 --raw-type i16 --spacing 0.957,0.957,1.5\n"
       "  siv info 'slices/ct_%03d.png' --slices 10:60 --spacing 0.5,0.5,1");
   cmd->callback([args, &action] { action = [args] { return run_info(*args); }; });

@@ -73,7 +73,8 @@ RenderInputs load_render_inputs(const InputArgs& a) {
     style.gbuffer.size_px = a.size_px;
   }
 
-  const VolumeReadParams read_params = make_read_params(a.input);
+  VolumeReadParams read_params = make_read_params(a.input);
+  if (read_params.dicom.series.empty() && a.volume.empty()) read_params.dicom.series = session.series;
   RenderInputs in{seg_path, read_volume(volume_path, read_params), {}, std::move(style), {}};
   in.segmentation = read_segmentation_file(seg_path, in.volume, read_params.options);
   const Volume& volume = in.volume;

@@ -160,9 +160,15 @@ int run_segment(CLI::App& cmd, const SegmentArgs& a) {
   // The operations: the session's first, then the command line's.
   Session session;
   if (!a.ops_file.empty()) session = read_session(a.ops_file);
-  if (!a.volume.empty()) session.volume = std::filesystem::absolute(a.volume);
+  if (!a.volume.empty()) {
+    session.volume = std::filesystem::absolute(a.volume);
+    session.series = a.input.series;  // a DICOM folder's series travels with it
+  }
+  if (!a.input.series.empty()) session.series = a.input.series;
   if (session.volume.empty()) throw InputError("", "VOLUME", "name the volume (or give --ops with a session that does)");
-  const Volume volume = read_volume(session.volume, make_read_params(a.input));
+  VolumeReadParams volume_params = make_read_params(a.input);
+  volume_params.dicom.series = session.series;
+  const Volume volume = read_volume(session.volume, volume_params);
   Segmentation seg = make_segmentation(volume);
   if (!a.start.empty()) {
     // Continue from an existing segmentation: it must lie on the volume's grid.

@@ -47,6 +47,12 @@ void add_volume_input_options(CLI::App& cmd, VolumeInputOptions& o) {
   const std::string slices = "Slice sequences and raw files";
   cmd.add_option("--spacing", o.spacing, "Voxel spacing in mm, x,y,z (raw files and slice sequences)")->group(slices);
   cmd.add_option("--slices", o.slices, "Use slices FIRST:LAST[:STEP] of a numbered sequence (inclusive)")->group(slices);
+  const std::string dicom = "DICOM";
+  cmd.add_option("--series", o.series, "The series of a DICOM folder to read: its SeriesNumber or SeriesInstanceUID")
+      ->group(dicom);
+  cmd.add_flag("--resample-uneven", o.resample_uneven,
+               "Resample a DICOM series with uneven slice gaps to its finest gap (linearly) instead of refusing it")
+      ->group(dicom);
   cmd.add_option("--max-memory", o.max_memory_gib, "Refuse volumes larger than this many GiB (default 8)")
       ->group("Limits");
 }
@@ -67,6 +73,8 @@ VolumeReadParams make_read_params(const VolumeInputOptions& o) {
       if (!(spacing[i] > 0)) throw InputError("", "--spacing", "every spacing must be positive");
   }
   p.slices.spacing_mm = spacing;
+  p.dicom.series = o.series;
+  p.dicom.resample_uneven = o.resample_uneven;
   if (!o.slices.empty()) {
     std::vector<std::string> parts;
     std::string cur;

@@ -5,7 +5,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "SIV_BUILD_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
 endif()
-foreach(reader nrrd nifti metaimage slices seg_nrrd itksnap_labels json raw nrrd_header_length)
+foreach(reader nrrd nifti metaimage slices seg_nrrd itksnap_labels json raw nrrd_header_length dicom)
   add_executable(fuzz_${reader} fuzz_${reader}.cpp)
   target_link_libraries(fuzz_${reader} PRIVATE siv_core siv_warnings)
   target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)

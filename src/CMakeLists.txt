@@ -19,6 +19,9 @@ add_library(siv_core STATIC
   io/nifti.cpp
   io/metaimage.cpp
   io/slice_sequence.cpp
+  io/dicom.cpp
+  io/dicom_files.cpp
+  io/dicom_lengths.cpp
   io/volume_io.cpp
   phantom/phantoms.cpp
   drawing/drawing.cpp
@@ -67,3 +70,12 @@ set_source_files_properties(style/style.cpp PROPERTIES COMPILE_DEFINITIONS "SIV_
 target_link_libraries(siv_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE siv_warnings ZLIB::ZLIB BZip2::BZip2 PNG::PNG TIFF::TIFF)
+# DICOM (issue 22) through GDCM. Only io/dicom_files.cpp sees its headers (as system headers, so -Werror does not
+# judge them); LINK_ONLY keeps its include folder off every other source. Debian's GDCMTargets.cmake lists
+# the gdcm command-line tools it lacks (libgdcm-tools) as STATUS lines: hidden here.
+set(siv_saved_log_level "${CMAKE_MESSAGE_LOG_LEVEL}")
+set(CMAKE_MESSAGE_LOG_LEVEL NOTICE)
+find_package(GDCM 3.0 REQUIRED)
+set(CMAKE_MESSAGE_LOG_LEVEL "${siv_saved_log_level}")
+set_source_files_properties(io/dicom_files.cpp PROPERTIES COMPILE_OPTIONS "-isystem;${GDCM_INCLUDE_DIRS}")
+target_link_libraries(siv_core PRIVATE $<LINK_ONLY:gdcmMSFF> $<LINK_ONLY:gdcmDSED> $<LINK_ONLY:gdcmCommon>)

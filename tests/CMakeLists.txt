@@ -12,6 +12,7 @@ add_executable(siv_tests
   io/metaimage_test.cpp
   io/slice_sequence_test.cpp
   io/volume_io_test.cpp
+  io/dicom_test.cpp
   io/sample_ct_test.cpp
   phantom/phantoms_test.cpp
   segment/edit_history_test.cpp
@@ -68,6 +69,8 @@ endif()
 add_test(NAME cli_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:siv> ${SIV_SHARE_DIR}/sample/cranium.nrrd)
 # Issue 16: outputs never inputs, races, signals, absurd headers and sizes, warnings (bounded RSS and time).
 add_test(NAME cli_hostile_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_input_test.sh $<TARGET_FILE:siv> ${SIV_SHARE_DIR}/sample/cranium.nrrd)
+# Issue 22: DICOM folders on the command line (fixtures by tools/make_dicom_series.py with Debian's pydicom).
+add_test(NAME cli_dicom COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/dicom_cli_test.sh $<TARGET_FILE:siv> ${SIV_SHARE_DIR}/sample/cranium.nrrd ${PROJECT_SOURCE_DIR})
 
 # CTest names come from the test case names; brackets in a name break CMake's list handling in
 # catch_discover_tests (every later test would fold into one), so refuse them at configure time.

@@ -15,6 +15,7 @@ packages=(
   clang-14 libclang-rt-14-dev
   libglfw3-dev libimgui-dev libepoxy-dev libegl-dev xvfb xauth libgl1-mesa-dri mesa-utils
   invesalius-examples
+  libgdcm-dev python3-pydicom python3-numpy
 )
 missing=()
 for p in "${packages[@]}"; do

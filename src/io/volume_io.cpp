@@ -46,6 +46,7 @@ std::string_view to_string(VolumeFormat format) {
     case VolumeFormat::MetaImage: return "MetaImage";
     case VolumeFormat::Raw: return "raw";
     case VolumeFormat::SliceSequence: return "slice sequence";
+    case VolumeFormat::Dicom: return "DICOM";
   }
   return "?";
 }
@@ -53,6 +54,7 @@ std::string_view to_string(VolumeFormat format) {
 std::optional<VolumeFormat> detect_volume_format(const std::filesystem::path& path) {
   const std::string name = to_lower(path.filename().string());
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec) && is_dicom_input(path)) return VolumeFormat::Dicom;
   if (std::filesystem::is_directory(path, ec) || has_integer_conversion(name)) return VolumeFormat::SliceSequence;
   if (ends_with(name, ".nrrd") || ends_with(name, ".nhdr")) return VolumeFormat::Nrrd;
   if (ends_with(name, ".nii") || ends_with(name, ".nii.gz") || ends_with(name, ".hdr") || ends_with(name, ".img") ||
@@ -60,6 +62,7 @@ std::optional<VolumeFormat> detect_volume_format(const std::filesystem::path& pa
     return VolumeFormat::Nifti;
   if (ends_with(name, ".mha") || ends_with(name, ".mhd")) return VolumeFormat::MetaImage;
   if (ends_with(name, ".raw")) return VolumeFormat::Raw;
+  if (ends_with(name, ".dcm") || name == "dicomdir" || is_dicom_input(path)) return VolumeFormat::Dicom;
   // Unknown extension: look at the magic bytes.
   const std::string head = file_start(path);
   if (head.rfind("NRRD000", 0) == 0) return VolumeFormat::Nrrd;
@@ -76,14 +79,15 @@ Volume read_volume(const std::filesystem::path& path, const VolumeReadParams& pa
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw IoError(path, "no such file");
     throw InputError(path, "format",
-                     "cannot tell the format (SIV reads .nrrd .nhdr .nii .nii.gz .hdr .mha .mhd, slice folders "
-                     "and patterns; raw files need --raw-size and --raw-type)");
+                     "cannot tell the format (SIV reads .nrrd .nhdr .nii .nii.gz .hdr .mha .mhd, DICOM files, "
+                     "folders and DICOMDIRs, slice folders and patterns; raw files need --raw-size and --raw-type)");
   }
   switch (*format) {
     case VolumeFormat::Nrrd: return read_nrrd(path, params.options);
     case VolumeFormat::Nifti: return read_nifti(path, params.options);
     case VolumeFormat::MetaImage: return read_metaimage(path, params.options);
     case VolumeFormat::SliceSequence: return read_slice_sequence(path, params.slices, params.options);
+    case VolumeFormat::Dicom: return read_dicom(path, params.dicom, params.options);
     case VolumeFormat::Raw:
       throw InputError(path, "format", "a raw file needs its size and type (--raw-size X,Y,Z --raw-type i16)");
   }

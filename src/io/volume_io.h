@@ -6,6 +6,7 @@
 #include <optional>
 #include <string_view>
 
+#include "io/dicom.h"
 #include "io/nrrd.h"
 #include "io/raw.h"
 #include "io/read_options.h"
@@ -14,17 +15,19 @@
 
 namespace siv {
 
-enum class VolumeFormat { Nrrd, Nifti, MetaImage, Raw, SliceSequence };
+enum class VolumeFormat { Nrrd, Nifti, MetaImage, Raw, SliceSequence, Dicom };
 
 std::string_view to_string(VolumeFormat format);
 
-// The format a path names: .nrrd/.nhdr, .nii/.nii.gz/.hdr/.img(.gz), .mha/.mhd, .raw, a folder or a
-// pattern with a %d conversion (slices), else by magic bytes. nullopt if none fits.
+// The format a path names: a folder holding DICOM files (io/dicom.h), .nrrd/.nhdr, .nii/.nii.gz/.hdr/
+// .img(.gz), .mha/.mhd, .raw, .dcm or DICOMDIR, another folder or a pattern with a %d conversion (slices),
+// else by magic bytes (DICOM: "DICM" at byte 128). nullopt if none fits.
 std::optional<VolumeFormat> detect_volume_format(const std::filesystem::path& path);
 
 struct VolumeReadParams {
   std::optional<RawParams> raw;         // required for raw files
   SliceSequenceParams slices;           // for slice sequences
+  DicomParams dicom;                    // for DICOM folders, DICOMDIRs and files (series, uneven gaps)
   ReadOptions options;
 };
 

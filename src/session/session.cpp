@@ -237,7 +237,7 @@ Session read_session(const std::filesystem::path& path) {
   const json root = parse_json_strict(read_text_file(path, max_json_bytes(), "JSON"), path);
   const Reader r{{path}};
   r.expect_object(root, "");
-  r.only_keys(root, "", {"format", "version", "volume", "segmentation", "operations", "camera", "style"});
+  r.only_keys(root, "", {"format", "version", "volume", "series", "segmentation", "operations", "camera", "style"});
 
   const std::string format = r.string(r.required(root, "", "format"), "format");
   if (format != kFormat) r.fail("format", "must be \"" + std::string(kFormat) + "\", found \"" + format + "\"");
@@ -258,6 +258,7 @@ Session read_session(const std::filesystem::path& path) {
   const std::string volume = r.string(r.required(root, "", "volume"), "volume");
   if (volume.empty()) r.fail("volume", "must name the volume file");
   s.volume = resolve(volume, "volume");
+  if (const json* series = r.optional(root, "series")) s.series = r.string(*series, "series");
   if (const json* seg = r.optional(root, "segmentation")) {
     const std::string text = r.string(*seg, "segmentation");
     if (!text.empty()) s.segmentation = resolve(text, "segmentation");
@@ -291,6 +292,7 @@ std::string session_json_text(const Session& s, const std::filesystem::path& fol
   j["format"] = kFormat;
   j["version"] = kVersion;
   j["volume"] = path_text(s.volume, folder);
+  if (!s.series.empty()) j["series"] = s.series;  // only for DICOM folders: other sessions stay as they were
   j["segmentation"] = path_text(s.segmentation, folder);
   j["operations"] = ordered_json::array();
   for (const Operation& op : s.operations) j["operations"].push_back(operation_json(op));

@@ -70,6 +70,7 @@ std::string to_string(const Operation& op);
 
 struct Session {
   std::filesystem::path volume;        // the scanned volume (required)
+  std::string series;                  // the DICOM series of a volume folder (SeriesNumber or UID); empty = none
   std::filesystem::path segmentation;  // the segmentation file; empty = none yet
   std::vector<Operation> operations;   // in the order they took effect
   nlohmann::json camera;               // null or a camera object (camera_from_json reads it), kept as read
