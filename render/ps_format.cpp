@@ -62,6 +62,23 @@ void set_bounding_box(std::vector<std::byte>& bytes, const Drawing& d, const Ren
   bytes = std::move(out);
 }
 
+// Ghostscript fills every pixel a shape touches (its fill adjust, emulating the any-part-of-pixel rule of
+// 300 dpi laser printers), which made hatching 25 % and stipple 22 % darker in gs-based viewers (gv, Evince's
+// PostScript backend) than in every other client. One guarded line in the setup turns it off in Ghostscript
+// only (`.setfilladjust2` is Ghostscript's own operator; other interpreters skip the line); the fill adjust is
+// part of the graphics state, so a document that embeds the EPS in save/restore gets its own back.
+void add_ghostscript_fill_rule(std::vector<std::byte>& bytes) {
+  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  std::size_t at = text.find("\n%%EndSetup");
+  if (at == std::string_view::npos) at = text.find("\n%%EndProlog");
+  if (at == std::string_view::npos) return;
+  const std::string_view line = "\n/.setfilladjust2 where { pop 0 0 .setfilladjust2 } if";
+  std::vector<std::byte> out(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(at));
+  for (char c : line) out.push_back(static_cast<std::byte>(c));
+  out.insert(out.end(), bytes.begin() + static_cast<std::ptrdiff_t>(at), bytes.end());
+  bytes = std::move(out);
+}
+
 // A DSC text value: printable ASCII only, at most 200 characters.
 std::string dsc_text(const std::string& s) {
   std::string out;
@@ -91,6 +108,7 @@ std::vector<std::byte> render_postscript(const Drawing& d, const RenderOptions& 
   }
   finish_surface(surface.get(), what);
   pin_creation_date(sink.bytes);
+  add_ghostscript_fill_rule(sink.bytes);
   if (eps) set_bounding_box(sink.bytes, d, options);
   return std::move(sink.bytes);
 }

@@ -336,7 +336,12 @@ LiveResult IllustrationWorker::run(const LiveRequest& q) {
     }
     case LiveRequest::Kind::Export: {
       r.style = q.style;
-      r.camera = illustration_camera(q.view, r.style, r.style.gbuffer.size_px, q.frame_segments ? &seg : nullptr);
+      // The camera as the saved session will hold it (through its JSON form, which normalises the rotation), so
+      // the export is `siv render --session` of that session pixel for pixel: the outline's fitting and
+      // clean-up make discrete choices that a 1e-16 difference in the camera can flip.
+      const Camera framed =
+          illustration_camera(q.view, r.style, r.style.gbuffer.size_px, q.frame_segments ? &seg : nullptr);
+      r.camera = camera_from_json(camera_to_json(framed));
       const Illustration& ill = export_cache_.update(volume_, seg, q.segmentation_version, r.camera, r.style, report, &cancel_);
       r.stats = export_cache_.last_run();
       r.drawing = ill.drawing;

@@ -1,9 +1,9 @@
 // Every preset's ink (the sample CT) as the clients people open the files with draw it, against SIV's own PNG
-// at 300 dpi (issue 18): mutool (MuPDF), rsvg-convert (librsvg) and Inkscape agree within 5 % on every preset.
-// Two renderers add ink of their own to thin marks, whatever the file says, and are held to bounds that say so
-// (measured 2026-12-22 at 384 px): poppler (pdftoppm: Evince, Okular) widens thin strokes and fills to whole
-// pixels, +0.1 % on the stipple, +1..3 % on default/outline/wash-hatching, +6..8 % on copperplate/engraving and
-// +11 % on hatching; Ghostscript's any-part-of-pixel fill, +0.2 .. 25 %.
+// at 300 dpi (issue 18): mutool (MuPDF), rsvg-convert (librsvg), Inkscape and Ghostscript (the PS, with its fill
+// adjust turned off by the file: ps_format.cpp) agree within 5 % on every preset. Poppler (pdftoppm: Evince,
+// Okular) darkens thin marks by its own antialiasing, whatever the file says (`/SA false` changed nothing), and
+// is held to a bound that says so (measured 2026-12-22 at 384 px): +0.1 % on the stipple, +1..3 % on
+// default/outline/wash-hatching, +6..8 % on copperplate/engraving and +11 % on hatching.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <iostream>
@@ -33,7 +33,7 @@ void run(const std::string& command) {
 
 }  // namespace
 
-TEST_CASE("Every preset's ink agrees across mutool, rsvg and Inkscape within 5 %, poppler within 12 %", "[render][clients][sample_ct]") {
+TEST_CASE("Every preset's ink agrees across mutool, rsvg, Inkscape and Ghostscript within 5 %, poppler within 12 %", "[render][clients][sample_ct]") {
   for (const char* tool : {"pdftoppm", "mutool", "rsvg-convert", "gs", "inkscape"}) siv::test::require_tool(tool);
   const auto dir = siv::test::render_scratch("ink_fidelity");
   const auto q = [](const std::filesystem::path& p) { return siv::test::quote(p); };
@@ -60,7 +60,7 @@ TEST_CASE("Every preset's ink agrees across mutool, rsvg and Inkscape within 5 %
     };
     for (const Client& c : {Client{"poppler", "_poppler.png", 0.12}, Client{"mutool", "_mutool.png", 0.05},
                             Client{"rsvg", "_rsvg.png", 0.05}, Client{"inkscape", "_inkscape.png", 0.05},
-                            Client{"ghostscript", "_gs.png", 0.35}}) {
+                            Client{"ghostscript", "_gs.png", 0.05}}) {
       const double theirs = ink(read_any(base.string() + c.suffix));
       const double ratio = theirs / own;
       std::cout << preset << ": " << c.name << " ink / SIV PNG ink = " << ratio << "\n";
