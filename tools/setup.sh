@@ -11,7 +11,7 @@ packages=(
   cmake g++ make pkg-config python3 git
   libeigen3-dev zlib1g-dev libbz2-dev libpng-dev libtiff-dev libcli11-dev nlohmann-json3-dev
   catch2 libbenchmark-dev
-  libcairo2-dev libpugixml-dev libqpdf-dev poppler-utils librsvg2-bin ghostscript qpdf inkscape
+  libcairo2-dev libpugixml-dev libqpdf-dev poppler-utils librsvg2-bin ghostscript qpdf inkscape mupdf-tools
   clang-14 libclang-rt-14-dev
   libglfw3-dev libimgui-dev libepoxy-dev libegl-dev xvfb xauth libgl1-mesa-dri mesa-utils
   invesalius-examples
