@@ -31,8 +31,16 @@ err_has() { grep -qF -- "$1" err; }
 no_temporaries() { [ -z "$(find . -name '.*.tmp-*' | head -1)" ]; }
 same() { cmp -s "$1" "$2"; }
 # Peak RSS in KiB and wall seconds of a command (GNU time), in $rss and $secs.
-measure() { /usr/bin/time -f "%M %e" -o usage "$siv" "$@" >out 2>err; echo $? >rc; read -r rss secs < <(tail -1 usage); }
+# $rss is what the command costs above the program's own start-up ($base_rss, `siv --help`): under the
+# sanitizers the linked libraries' static data (GDCM's dictionary) alone take about 110 MB.
+measure() {
+  /usr/bin/time -f "%M %e" -o usage "$siv" "$@" >out 2>err; echo $? >rc; read -r rss secs < <(tail -1 usage)
+  rss=$((rss - base_rss))
+}
 below() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a < b) }'; }
+base_rss=0
+measure --help
+base_rss=$rss
 
 # A small segmentation of the sample CT to render from (the skull), and its session.
 "$siv" convert "$ct" ct.nrrd >/dev/null
