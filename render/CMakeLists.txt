@@ -11,6 +11,7 @@ add_library(siv_render STATIC
   png_encode.cpp
   png_format.cpp
   pdf_format.cpp
+  pdf_layers.cpp
   svg_format.cpp
   svg_pieces.cpp
   plot_order.cpp
@@ -20,3 +21,6 @@ add_library(siv_render STATIC
 )
 target_include_directories(siv_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(siv_render PUBLIC siv_core PkgConfig::CAIRO PRIVATE siv_warnings PNG::PNG pugixml::pugixml PkgConfig::QPDF)
+# qpdf 11's headers do not compile as C++20 with clang 14 (a vector of an incomplete type in JSON.hh): the one file
+# that includes them is C++17.
+set_source_files_properties(pdf_layers.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
