@@ -321,4 +321,23 @@ void write_session(const Session& s, const std::filesystem::path& path) {
   write_file_atomic(path, bytes);
 }
 
+// The scripted segmentation of the sample CT: the skull (bone, 300..3100 HU) and the brain (soft tissue
+// grown from a seed inside the skull).
+std::vector<Operation> sample_ct_demo_operations() {
+  std::vector<Operation> ops;
+  ops.push_back(CreateSegmentOp{"skull", Rgba{0.93f, 0.89f, 0.78f, 1}, 1, ""});
+  GrowOp skull;
+  skull.seed = {64, 128, 54};
+  skull.range = std::array<double, 2>{300, 3100};
+  skull.segment = "skull";
+  ops.push_back(skull);
+  ops.push_back(CreateSegmentOp{"brain", Rgba{0.80f, 0.55f, 0.55f, 1}, 2, ""});
+  GrowOp brain;
+  brain.seed = {150, 100, 54};
+  brain.tolerance = 8;
+  brain.segment = "brain";
+  ops.push_back(brain);
+  return ops;
+}
+
 }  // namespace siv

@@ -95,4 +95,8 @@ void write_session(const Session& session, const std::filesystem::path& path);
 // Checks one operation as read_session does; `where` names it in errors ("operations[3]").
 void check_operation(const Operation& op, const std::filesystem::path& file, const std::string& where);
 
+// siv demo's scripted segmentation of the sample CT (share/sample/cranium.nrrd): the skull (bone, 300..3100 HU)
+// and the brain (soft tissue grown from a seed inside the skull).
+std::vector<Operation> sample_ct_demo_operations();
+
 }  // namespace siv

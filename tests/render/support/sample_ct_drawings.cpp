@@ -18,26 +18,13 @@ struct SampleCt {
   Segmentation segmentation;
 };
 
-// siv demo's operations (cli/render_command.cpp): the skull by range, the brain by tolerance.
+// siv demo's operations (sample_ct_demo_operations): the skull by range, the brain by tolerance.
 const SampleCt& sample_ct() {
   static const SampleCt ct = [] {
     SampleCt s{read_volume(kShare / "sample" / "cranium.nrrd"), {}};
     s.segmentation = make_segmentation(s.volume);
-    std::vector<Operation> ops;
-    ops.push_back(CreateSegmentOp{"skull", Rgba{0.93f, 0.89f, 0.78f, 1}, 1, ""});
-    GrowOp skull;
-    skull.seed = {64, 128, 54};
-    skull.range = std::array<double, 2>{300, 3100};
-    skull.segment = "skull";
-    ops.push_back(skull);
-    ops.push_back(CreateSegmentOp{"brain", Rgba{0.80f, 0.55f, 0.55f, 1}, 2, ""});
-    GrowOp brain;
-    brain.seed = {150, 100, 54};
-    brain.tolerance = 8;
-    brain.segment = "brain";
-    ops.push_back(brain);
     ReplayContext context;
-    apply_operations(ops, s.volume, s.segmentation, context, "");
+    apply_operations(sample_ct_demo_operations(), s.volume, s.segmentation, context, "");
     return s;
   }();
   return ct;
