@@ -12,6 +12,7 @@ add_library(siv_cli STATIC
   render_command.cpp
   render_inputs.cpp
   gallery_command.cpp
+  plate_command.cpp
 )
 target_include_directories(siv_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(siv_cli PUBLIC siv_core siv_render CLI11::CLI11 PRIVATE siv_warnings)

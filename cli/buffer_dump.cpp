@@ -147,6 +147,7 @@ void dump_buffers(const Illustration& ill, const std::filesystem::path& dir) {
   files.emplace_back("coverage.png", grey_png(ill.gbuffers.coverage, false));
   files.emplace_back("light.png", grey_png(ill.light.raw, false));
   files.emplace_back("light_blurred.png", grey_png(ill.light.blurred, false));
+  if (!ill.light.ao.pixels().empty()) files.emplace_back("ao.png", grey_png(ill.light.ao, false));
   for (const TechniqueImage& t : ill.techniques) files.emplace_back(file_name_of(t.name), grey_png(t.ink, true));
   const int w = ill.gbuffers.width(), h = ill.gbuffers.height();
   const OutlineEdges& e = ill.edges;

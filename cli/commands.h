@@ -15,5 +15,6 @@ void add_convert_command(CLI::App& app, Action& action);
 void add_segment_command(CLI::App& app, Action& action);
 void add_render_command(CLI::App& app, Action& action);  // render and demo
 void add_gallery_command(CLI::App& app, Action& action);
+void add_plate_command(CLI::App& app, Action& action);  // figure plates (issue 23)
 
 }  // namespace siv::cli

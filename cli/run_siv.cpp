@@ -24,6 +24,7 @@ int run_siv(int argc, const char* const* argv) {
   add_segment_command(app, action);
   add_render_command(app, action);
   add_gallery_command(app, action);
+  add_plate_command(app, action);
   bool strict = false;
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
     sub->add_flag("--strict", strict, "Refuse the input where SIV would otherwise warn and go on (voxels dropped, overlaps, defaults)");

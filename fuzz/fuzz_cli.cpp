@@ -8,7 +8,7 @@
 // argument @V, @S, @J, @D become the absolute paths of the volume, the segmentation, the session and the
 // scratch folder. To bound time and disk an input is skipped (not run) if it names `demo`, any --size, a
 // --max-memory above kMaxMemoryGib, "..", an absolute path outside the scratch folder, or runs `info`
-// without a volume (the sample CT); render and gallery always get --size 32; volumes are limited to
+// without a volume (the sample CT); render, gallery and plate always get --size 32; volumes are limited to
 // 256 MiB (SIV_MAX_VOLUME_BYTES); every file a run creates is removed after it, every fixture restored.
 // The command's stdout and stderr go to /dev/null (SIV_FUZZ_VERBOSE=1 keeps them, for reproducing);
 // sanitizer reports still reach the real stderr.
@@ -237,7 +237,7 @@ std::optional<std::vector<std::string>> command_line(const std::uint8_t* data, s
       path = eq == std::string::npos ? "" : a.substr(eq + 1);
     }
     if (!path.empty() && path[0] == '/' && path != dir && !starts_with(path, dir + "/")) return std::nullopt;
-    if (!render && (a == "render" || a == "gallery")) {
+    if (!render && (a == "render" || a == "gallery" || a == "plate")) {
       render = true;
       insert_at = i + 1;
     }

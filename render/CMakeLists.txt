@@ -7,6 +7,7 @@ add_library(siv_render STATIC
   render.cpp
   cairo_handles.cpp
   paint.cpp
+  text_face.cpp
   stroke_geometry.cpp
   png_encode.cpp
   png_format.cpp

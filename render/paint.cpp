@@ -9,6 +9,7 @@
 
 #include "render/cairo_handles.h"
 #include "render/stroke_geometry.h"
+#include "render/text_face.h"
 
 namespace siv::render {
 namespace {
@@ -214,12 +215,11 @@ MarkCalls paint_layer_marks(cairo_t* cr, const Drawing& d, std::size_t index, co
 void paint_layer_texts(cairo_t* cr, const Drawing& d, std::size_t index) {
   const Layer& layer = d.layers.at(index);
   const Affine2 pt_from_image = page_pt_from_image(d);
-  // Texts in the toy API's sans-serif face (captions only; Cairo embeds the font in vector files).
+  // Texts in the one face of text_face.h (Cairo embeds the font in PDF, PS and EPS).
   for (const Text& t : layer.texts) {
     const double g = grey_of(d, t.shade);
     cairo_set_source_rgb(cr, g, g, g);
-    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr, t.size_pt);
+    set_text_face(cr, t.size_pt);
     const Eigen::Vector2d at = pt_from_image.apply(t.origin);
     cairo_move_to(cr, at.x(), at.y());
     cairo_show_text(cr, t.utf8.c_str());

@@ -44,6 +44,8 @@ add_library(siv_core STATIC
   gbuffer/gradient.cpp
   gbuffer/raycast.cpp
   light/light_map.cpp
+  light/tone_curve.cpp
+  light/ambient_occlusion.cpp
   npr/silhouette.cpp
   npr/shading.cpp
   npr/outline.cpp
@@ -56,6 +58,15 @@ add_library(siv_core STATIC
   illustrate/illustrate.cpp
   illustrate/illustration_cache.cpp
   illustrate/gallery.cpp
+  plate/page_box.cpp
+  plate/text_metrics.cpp
+  plate/scale_bar.cpp
+  plate/label_anchor.cpp
+  plate/label_layout.cpp
+  plate/plate_layout.cpp
+  plate/plate_views.cpp
+  plate/plate.cpp
+  plate/plate_pipeline.cpp
   lines/edge_chain.cpp
   lines/canny.cpp
   lines/hausdorff.cpp

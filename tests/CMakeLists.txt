@@ -28,6 +28,8 @@ add_executable(siv_tests
   gbuffer/gradient_test.cpp
   gbuffer/raycast_test.cpp
   light/light_map_test.cpp
+  light/tone_curve_test.cpp
+  light/ambient_occlusion_test.cpp
   npr/silhouette_test.cpp
   npr/shading_test.cpp
   npr/outline_test.cpp
@@ -59,6 +61,9 @@ catch_discover_tests(siv_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # The Cairo backend's tests (their own executable: they link render/ and call the real clients).
 add_subdirectory(render)
+
+# Figure plates (issue 23): layout, scale bar, labels, and siv plate end to end.
+add_subdirectory(plate)
 
 # The segmentation viewer: its model, and siv-viewer end to end under Xvfb.
 if(SIV_BUILD_VIEWER)

@@ -21,9 +21,13 @@ Reads a PDF (rasterised here with `pdftoppm -r DPI -gray`) or an already rasteri
                  over the median width of every other line (2 x erosion depth on the skeleton): median, 5th
                  percentile and minimum along the silhouette
 
-Usage: tools/line_metrics.py FILE.pdf|FILE.pgm|FILE.png [--dpi 600] [--json]
+Usage: tools/line_metrics.py FILE.pdf|FILE.pgm|FILE.png [--dpi 600] [--json] [--seal-bottom]
   --dpi  the rasterisation resolution (for a PDF: passed to pdftoppm; for an image: what it was made at)
   --json print one JSON object instead of text
+  --seal-bottom  the figure is open at the bottom, where the volume's end cuts it and the lines stop (cut style
+         "none"): for the silhouette figures only, a seal is drawn along the ink's lowest row and down from each
+         column's lowest ink in the 3 mm above it, so the outer paper does not flood the figure; the silhouette
+         within those 3 mm is not measured
 Examples (the issue's figures):
   siv render --session demo/cranium.session.json --style outline --view anterior --size 2048 -o a.pdf
   tools/line_metrics.py a.pdf --dpi 600      # pieces, loops, gaps
@@ -227,7 +231,23 @@ def resample_closed(p, step):
     return np.stack([np.interp(t, s, q[:, 0]), np.interp(t, s, q[:, 1])], axis=1)
 
 
-def silhouette_metrics(grey, ink, outer, mm_px, sigma_mm=1.0):
+def seal_bottom(ink, mm_px, band_mm=3.0):
+    """The ink closed along its lowest row (see --seal-bottom), and the top row of the unmeasured band."""
+    ys, xs = np.nonzero(ink)
+    yb, x0, x1 = int(ys.max()), int(xs.min()), int(xs.max())
+    top = max(0, yb - int(round(band_mm / mm_px)))
+    sealed = ink.copy()
+    sealed[max(0, yb - 1):yb + 1, x0:x1 + 1] = True
+    band = ink[top:yb + 1, x0:x1 + 1]
+    has = band.any(axis=0)
+    lowest = top + (band.shape[0] - 1 - np.argmax(band[::-1, :], axis=0))
+    rows = np.arange(ink.shape[0])[:, None]
+    cols = (rows >= lowest[None, :]) & (rows <= yb) & has[None, :]
+    sealed[:, x0:x1 + 1] |= cols
+    return sealed, top
+
+
+def silhouette_metrics(grey, ink, outer, mm_px, sigma_mm=1.0, unmeasured_from_row=None):
     c = outer_contour(grey, outer)
     if len(c) < 10:
         return None
@@ -258,6 +278,8 @@ def silhouette_metrics(grey, ink, outer, mm_px, sigma_mm=1.0):
     # Exclude the page border and cut faces: samples on the image frame.
     h, w = grey.shape
     inner = (p[:, 0] > 3) & (p[:, 0] < w - 4) & (p[:, 1] > 3) & (p[:, 1] < h - 4)
+    if unmeasured_from_row is not None:
+        inner &= p[:, 1] < unmeasured_from_row
     ok = oblique & inner & gentle
     sel = np.zeros_like(ok)
     k = 0
@@ -320,6 +342,7 @@ def main():
     ap.add_argument("file")
     ap.add_argument("--dpi", type=float, default=600)
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--seal-bottom", action="store_true")
     a = ap.parse_args()
     grey = load(a.file, int(a.dpi))
     mm_px = 25.4 / a.dpi
@@ -384,7 +407,16 @@ def main():
         "line_ends": int(len(eys)),
         "near_misses_under_0.4mm": near_misses,
     }
-    sm = silhouette_metrics(grey, ink, outer, mm_px)
+    # The silhouette figures, on the sealed figure where it is open at a cut.
+    sil_grey, sil_ink, sil_outer, unmeasured = grey, ink, outer, None
+    if a.seal_bottom and ink.any():
+        sil_ink, unmeasured = seal_bottom(ink, mm_px)
+        sil_grey = np.where(sil_ink & ~ink, 0, grey).astype(np.uint8)
+        sp = label_runs(~sil_ink, eight=False)
+        spl = label_image(ink.shape, sp)
+        sb = np.unique(np.concatenate([spl[0], spl[-1], spl[:, 0], spl[:, -1]]))
+        sil_outer = np.isin(spl, sb[sb > 0])
+    sm = silhouette_metrics(sil_grey, sil_ink, sil_outer, mm_px, unmeasured_from_row=unmeasured)
     if sm:
         s, _ = sm
         widths = s.pop("widths_mm")
@@ -393,7 +425,7 @@ def main():
         depth = erosion_depth(ink)
         sil_band = np.zeros_like(ink)
         band = int(math.ceil((np.median(widths) if len(widths) else 0.5) / mm_px)) + 2
-        o = outer.copy()
+        o = sil_outer.copy()
         for _ in range(band):
             p = np.pad(o, 1)
             o = o | p[:-2, 1:-1] | p[2:, 1:-1] | p[1:-1, :-2] | p[1:-1, 2:]

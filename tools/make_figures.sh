@@ -23,6 +23,13 @@ for preset in default outline copperplate engraving hatching stipple wash-hatchi
   echo "wrote $out"
 done
 
+# The figure plate (README "Figure plates"): three views at one scale, labelled, with a scale bar, 175 mm wide
+# at the session style's 300 dpi.
+mkdir -p docs/img/plate
+"$siv" plate --session "$work/demo/cranium.session.json" --views anterior,left,superior --labels --scale-bar \
+  --width-mm 175 --size 1536 -o docs/img/plate/plate.png -f -q >/dev/null
+echo "wrote docs/img/plate/plate.png"
+
 # The cut-away: keep the patient's left half (voxel x >= 128) of the skull and of the soft tissue inside it.
 "$siv" segment share/sample/cranium.nrrd --clip=-1,0,0,-128 \
   --segment skull --label 1 --range 300,3100 --grow 192,128,54 \

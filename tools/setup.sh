@@ -12,6 +12,7 @@ packages=(
   libeigen3-dev zlib1g-dev libbz2-dev libpng-dev libtiff-dev libcli11-dev nlohmann-json3-dev
   catch2 libbenchmark-dev
   libcairo2-dev libpugixml-dev libqpdf-dev poppler-utils librsvg2-bin ghostscript qpdf inkscape mupdf-tools
+  fonts-dejavu-core
   clang-14 libclang-rt-14-dev
   libglfw3-dev libimgui-dev libepoxy-dev libegl-dev xvfb xauth libgl1-mesa-dri mesa-utils
   invesalius-examples

@@ -14,6 +14,7 @@ GBuffers make_empty_gbuffers(int width, int height) {
   g.segment = Image<std::uint16_t>(width, height, 0);
   g.value = Image<float>(width, height, nan);
   g.coverage = Image<float>(width, height, 0.0f);
+  g.cut = Image<std::uint8_t>(width, height, 0);
   return g;
 }
 

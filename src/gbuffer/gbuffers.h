@@ -9,6 +9,8 @@
 
 namespace siv {
 
+inline constexpr std::uint8_t kCutNear = 1, kCutFace = 2;
+
 struct GBuffers {
   Image<float> depth_mm;             // mm along the ray from the eye (plane) to the hit; +inf = no hit
   Image<Eigen::Vector3f> normal;     // unit outward surface normal, world LPS; (0, 0, 0) = no hit
@@ -20,6 +22,11 @@ struct GBuffers {
   // interpolated mask in sub-voxel mode; the binary mask in nearest mode). Hits have >= 0.5: it is the
   // smooth field whose 0.5 level line is the silhouette, for sub-pixel outlines and clip paths.
   Image<float> coverage;
+  // Cut faces: where the drawn surface is the volume's border cutting a segment (the scan's end), not the
+  // anatomy's own surface. kCutNear where the hit lies within a voxel of a border face that the segment's
+  // voxels reach, kCutFace where it lies on that face (the cut face itself, seen; its normal is then the
+  // face's); 0 elsewhere. Empty: no cut information (nothing counts as cut).
+  Image<std::uint8_t> cut;
 
   int width() const { return label.width(); }
   int height() const { return label.height(); }

@@ -22,6 +22,8 @@ constexpr float kEmpty = 1e-4f;       // mask values at or below this count as e
 constexpr int kTileRows = 8;          // rows per work item (fixed tiles: the result never depends on threads)
 constexpr int kBisections = 14;       // bisection steps: the crossing to step / 16384
 constexpr double kPeakSearchVoxels = 2;  // after a hit, look this far on for the mask's peak (coverage)
+constexpr double kCutVoxels = 1.0;  // a hit this close to a border face the segment reaches is on its cut
+constexpr double kCutOnFace = 0.01;  // ... and on the cut face itself this close to it (the ray entered there)
 // Isosurface mode (measured on partial-volume spheres, 0.8 x 0.8 x 2 mm voxels, raycast_test.cpp):
 constexpr float kLimiterGain = 3;  // F = min(E, clamp(gain N)): a cut lies at N = 1/6, ~0.58 voxel out; gain 2
                                    // clipped E on the dome's top treads (0.51 mm off, against 0.18 with 3)
@@ -569,6 +571,12 @@ struct Caster {
     }
     if (!(normal.squaredNorm() > 1e-20)) normal = -ray.direction;
 
+    // On a cut face (the ray enters the segment through the grid's border) the surface is the flat face.
+    Eigen::Vector3d face_normal;
+    const std::uint8_t cut = cut_class(pv, face_normal);
+    if (cut == kCutFace) normal = face_normal;
+    out.cut(px, py) = cut;
+
     out.depth_mm(px, py) = static_cast<float>(t_hit);
     out.normal(px, py) = normal.normalized().cast<float>();
     out.world_mm(px, py) = p_world.cast<float>();
@@ -576,6 +584,43 @@ struct Caster {
     out.segment(px, py) = segment;
     out.value(px, py) = static_cast<float>(volume_value(volume, pv));
     out.coverage(px, py) = std::max(peak, 0.5f);
+  }
+
+  // The hit at full-grid voxel position pv against the grid's border faces (at -0.5 and n - 0.5): kCutNear
+  // (gbuffers.h) when it lies within kCutVoxels of a face and a drawn voxel of the border layer lies beside it
+  // (the segment reaches the border there: it was cut), kCutFace when it lies on that face itself (the ray
+  // entered the segment through it), with the face's outward world normal in `face_normal`; else 0.
+  std::uint8_t cut_class(const Eigen::Vector3d& pv, Eigen::Vector3d& face_normal) const {
+    const Size3 n = seg.labels.size();
+    const Eigen::Vector3d size(static_cast<double>(n.x), static_cast<double>(n.y), static_cast<double>(n.z));
+    std::uint8_t best = 0;
+    for (int a = 0; a < 3; ++a)
+      for (const int side : {-1, 1}) {
+        const double to_face = side < 0 ? pv[a] + 0.5 : size[a] - 0.5 - pv[a];
+        if (!(to_face < kCutVoxels)) continue;
+        // A drawn voxel in the border layer within one voxel of the hit, across the face.
+        Eigen::Vector3i c = pv.array().round().cast<int>();
+        c = c.cwiseMax(0).cwiseMin(Eigen::Vector3i(static_cast<int>(n.x) - 1, static_cast<int>(n.y) - 1, static_cast<int>(n.z) - 1));
+        c[a] = side < 0 ? 0 : static_cast<int>(size[a]) - 1;
+        bool reaches = false;
+        for (int du = -1; du <= 1 && !reaches; ++du)
+          for (int dv = -1; dv <= 1 && !reaches; ++dv) {
+            Eigen::Vector3i v = c;
+            v[(a + 1) % 3] += du;
+            v[(a + 2) % 3] += dv;
+            if ((v.array() < 0).any() || v.x() >= n.x || v.y() >= n.y || v.z() >= n.z) continue;
+            reaches = table[seg.labels(v.x(), v.y(), v.z())] != 0;
+          }
+        if (!reaches) continue;
+        const std::uint8_t c_class = to_face < kCutOnFace ? kCutFace : kCutNear;
+        if (c_class > best) {
+          Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+          axis[a] = side;
+          face_normal = (world_from_axis * axis).normalized();
+          best = c_class;
+        }
+      }
+    return best;
   }
 };
 

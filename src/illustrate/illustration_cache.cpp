@@ -106,6 +106,7 @@ const Illustration& IllustrationCache::run(const Segmentation& segmentation, con
   const double page_mm_per_px = out.drawing.page_from_image.xx;
   LightParams light = style.light;
   light.blur_sigma_px = std::min(64.0, style.light_blur_sigma_mm / page_mm_per_px);
+  light.ao_radius_px = std::min(512.0, style.light_ao_radius_mm / page_mm_per_px);
   check_cancel(cancel);
   const LightKey light_key{gbuffer_gen_, light, camera};
   if (!light_key_ || !(*light_key_ == light_key)) {
@@ -194,11 +195,12 @@ const Illustration& IllustrationCache::run(const Segmentation& segmentation, con
     edge_key_.reset();
   } else {
     check_cancel(cancel);
-    const EdgeKey edge_key{gbuffer_gen_, style.outline};
+    const OutlineGlobalParams outline_px = in_pixels(style.outline, page_mm_per_px);  // page-mm keys for this size
+    const EdgeKey edge_key{gbuffer_gen_, outline_px};
     if (!edge_key_ || !(*edge_key_ == edge_key)) {
       edge_key_.reset();
       report("outlines", 0);
-      out.edges = detect_outline_edges(g, camera, style.outline);
+      out.edges = detect_outline_edges(g, camera, outline_px);
       edge_key_ = edge_key;
       edge_gen_ = ++generation_;
       stats_.edges = true;
@@ -207,11 +209,11 @@ const Illustration& IllustrationCache::run(const Segmentation& segmentation, con
       const LabelStyle ls = style.label_style(label);
       if (!ls.outline) continue;
       check_cancel(cancel);
-      OutlineKey key{base(label, "outline"), *ls.outline, style.outline, style.seed};
+      OutlineKey key{base(label, "outline"), *ls.outline, outline_px, style.seed};
       key.base.edges = edge_gen_;
       auto& memo = outline_[label];
       count(refresh(memo, key, [&] {
-        return outline_layer(out.edges, g, out.light, static_cast<std::uint8_t>(label), *ls.outline, style.outline,
+        return outline_layer(out.edges, g, out.light, static_cast<std::uint8_t>(label), *ls.outline, outline_px,
                              page_mm_per_px, style.seed, key.base.name);
       }, stamp), key.base.name);
       add(memo);

@@ -12,6 +12,8 @@
 
 #include "core/checks.h"
 #include "core/error.h"
+#include "light/ambient_occlusion.h"
+#include "light/row_tiles.h"
 
 namespace siv {
 
@@ -19,34 +21,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Runs f(y_begin, y_end) over fixed tiles of kTileRows rows, on up to hardware_concurrency threads when the
-// image holds at least kParallelPixels pixels. Every pixel is computed by the same code whichever thread
-// takes its tile, so the result does not depend on the thread count. Measured with bench/light_bench.cpp on
-// the 2-core build machine while other builds held it (load ~5): the main thread's CPU time halves
-// (blur 1024^2 sigma 2: 14-18 ms against 23 ms single-threaded) but wall time did not improve (24-33 ms
-// against 24 ms), as the second core was not free; the speed-up on an idle machine is still to be measured.
-constexpr int kTileRows = 32;
-constexpr std::int64_t kParallelPixels = std::int64_t{1} << 16;
-
-template <class F>
-void for_row_tiles(int width, int height, F&& f) {
-  const int tiles = (height + kTileRows - 1) / kTileRows;
-  const auto run_tile = [&](int t) { f(t * kTileRows, std::min(height, (t + 1) * kTileRows)); };
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::int64_t{width} * height < kParallelPixels ? 1 : std::min(hardware, tiles);
-  if (threads <= 1) {
-    for (int t = 0; t < tiles; ++t) run_tile(t);
-    return;
-  }
-  std::atomic<int> next{0};
-  const auto worker = [&] {
-    for (int t = next.fetch_add(1); t < tiles; t = next.fetch_add(1)) run_tile(t);
-  };
-  std::vector<std::jthread> pool;
-  pool.reserve(static_cast<std::size_t>(threads - 1));
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-}
+using light_detail::for_row_tiles;
 
 // Half of the normalised Gaussian kernel of equation 6.4, taps 0..ceil(3 sigma) (the kernel is symmetric),
 // cut at max_radius (taps beyond the image's size never meet a pixel).
@@ -161,6 +136,18 @@ LightMap compute_light_map(const GBuffers& gbuffers, const Camera& camera, const
         map.raw(x, y) = static_cast<float>(std::clamp(value_factor(x, y) * intensity, 0.0, 1.0));
       }
   });
+  // Ambient occlusion darkens the crevices before the blur smooths the light.
+  if (params.ao_strength > 0) {
+    const Image<float> occlusion = ambient_occlusion(gbuffers, camera, params.ao_radius_px);
+    map.ao = Image<float>(width, height, 0.0f);
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        if (!hit_mask(x, y)) continue;
+        const float factor = static_cast<float>(1 - params.ao_strength * occlusion(x, y));
+        map.ao(x, y) = factor;
+        map.raw(x, y) *= factor;
+      }
+  }
   map.blurred = params.blur_stops_at_edges
                     ? edge_aware_blur(map.raw, params.blur_sigma_px, gbuffers, surface_links(gbuffers, camera))
                     : gaussian_blur(map.raw, params.blur_sigma_px, &hit_mask);
@@ -378,6 +365,8 @@ void check_light_params(const LightParams& p, const std::filesystem::path& file,
   require_in(p.fill, 0, 10, file, where + ".fill");
   require_in(p.fill_theta_deg, 0, 180, file, where + ".fill_theta_deg");
   require_in(p.fill_phi_offset_deg, -360, 360, file, where + ".fill_phi_offset_deg");
+  require_in(p.ao_strength, 0, 1, file, where + ".ao_strength");
+  require_in(p.ao_radius_px, 0, 512, file, where + ".ao_radius_px");
 }
 
 }  // namespace siv

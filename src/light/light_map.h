@@ -2,7 +2,8 @@
 // G-buffer pixel (equation 6.1; the exponent e is ours, e = 1 is the thesis), and its separable Gaussian blur
 // (6.3.2, equation 6.4) that smooths the false high frequencies of sampled volumes. Ours beyond the thesis, as
 // illustrators light (issue 19): a wrap term softening the key's terminator, a fill (reflected) light from the
-// opposite side that models the shadow side, and a blur that stops at occlusions and label boundaries.
+// opposite side that models the shadow side, a blur that stops at occlusions and label boundaries, and
+// ambient occlusion from the G-buffers (ambient_occlusion.h) darkening crevices.
 #pragma once
 
 #include <Eigen/Core>
@@ -40,6 +41,11 @@ struct LightParams {
   // normals do not explain) or a crease (normals more than 60 degrees apart), weighted by the likeness of
   // the normals (edge_aware_blur). false = the thesis's blur.
   bool blur_stops_at_edges = false;
+  // Ambient occlusion (ambient_occlusion.h): the light is multiplied by 1 - ao_strength * occlusion, so
+  // crevices darken; ao_strength 0..1, 0 = none (the thesis). ao_radius_px, 0..512, is the neighbourhood's
+  // radius in G-buffer px (the style gives it in page mm, light.ao_radius_mm).
+  double ao_strength = 0;
+  double ao_radius_px = 8;
   friend bool operator==(const LightParams&, const LightParams&) = default;
 };
 
@@ -56,10 +62,13 @@ void check_light_params(const LightParams& params, const std::filesystem::path& 
 Eigen::Vector3d light_direction(const Camera& camera, double theta_deg, double phi_deg);
 
 struct LightMap {
-  Image<float> raw;      // I clamped to 0..1 at hits; 0 where there is no hit
+  Image<float> raw;      // I clamped to 0..1 at hits, times ao; 0 where there is no hit
   Image<float> blurred;  // raw blurred over the hit pixels only (normalised convolution); 0 where no hit
+  Image<float> ao{};     // the ambient-occlusion factor 1 - ao_strength * occlusion at hits (1 = open, 0
+                         // where there is no hit); empty when ao_strength is 0
 };
 
+// With ao_strength > 0 the raw light is multiplied by the AO factor before the blur.
 // Throws Error for G-buffers whose images differ in size, InputError for parameters out of range.
 LightMap compute_light_map(const GBuffers& gbuffers, const Camera& camera, const LightParams& params);
 

@@ -105,6 +105,26 @@ std::optional<Target> snap_target(const std::vector<LinePiece>& pieces, const st
   return best;
 }
 
+// A small open piece that curls: less than min_loop_px across, and either more than twice as long as it is
+// across (it folds back on itself: a hook) or touching itself (two of its points more than 3 reaches apart along it
+// lie closer than one reach on the page: their strokes' half widths plus a quarter join gap), so its ink
+// closes round a speck of paper or folds into a wedge: a scribble, not a line.
+bool is_small_curl(const LinePiece& p, const LineCleanupParams& c) {
+  if (p.closed || p.points.size() < 3) return false;
+  Eigen::Vector2d lo = p.points.front(), hi = lo;
+  for (const Eigen::Vector2d& q : p.points) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  if (!((hi - lo).norm() < c.min_loop_px)) return false;
+  if (piece_length(p) > 2 * (hi - lo).norm()) return true;  // folds back on itself: a hook, not a line
+  std::vector<double> arc(p.points.size(), 0);
+  for (std::size_t k = 1; k < p.points.size(); ++k) arc[k] = arc[k - 1] + (p.points[k] - p.points[k - 1]).norm();
+  for (std::size_t i = 0; i < p.points.size(); ++i)
+    for (std::size_t j = i + 1; j < p.points.size(); ++j) {
+      const double reach = hw(c, p.role[i]) + hw(c, p.role[j]) + 0.25 * c.join_gap_px;
+      if (arc[j] - arc[i] > 3 * reach && (p.points[j] - p.points[i]).norm() < reach) return true;
+    }
+  return false;
+}
+
 }  // namespace
 
 double piece_length(const LinePiece& p) {
@@ -211,7 +231,8 @@ std::vector<LinePiece> clean_lines(const std::vector<LinePiece>& input, const Li
   const auto drop_short = [&](const std::vector<char>& attached) {
     std::vector<LinePiece> out;
     for (std::size_t i = 0; i < pieces.size(); ++i)
-      if (pieces[i].closed || attached[i] || piece_length(pieces[i]) >= c.min_piece_px) out.push_back(std::move(pieces[i]));
+      if (pieces[i].closed || attached[i] || (piece_length(pieces[i]) >= c.min_piece_px && !is_small_curl(pieces[i], c)))
+        out.push_back(std::move(pieces[i]));
     pieces = std::move(out);
   };
   {
@@ -235,7 +256,8 @@ std::vector<LinePiece> clean_lines(const std::vector<LinePiece>& input, const Li
       for (const auto& [i, t] : snaps[back]) {
         if (!t) continue;
         LinePiece& p = pieces[i];
-        attached[i] = 1;
+        // An end that snaps onto its own piece closes it round: that holds a small curl to nothing else.
+        if (t->piece != i || !is_small_curl(p, c)) attached[i] = 1;
         if ((t->point - (back ? p.points.back() : p.points.front())).norm() < 1e-9) continue;
         if (back) {
           p.points.push_back(t->point);

@@ -40,7 +40,12 @@ double piece_length(const LinePiece& piece);
 // is closed if it is longer than 3 join gaps, and dropped by (2) if small); (4) open pieces shorter than min_piece_px that do not reach
 // another line are dropped; (5) every remaining open end whose stroke edge lies within join_gap_px (or, for an
 // end left by the ghost trim, within ghost_px + join_gap_px) of another line ahead of it is extended onto that
-// line's nearest point; (6) open pieces shorter than min_piece_px not attached at an end are dropped.
+// line's nearest point; (6) open pieces not attached at an end are dropped when shorter than min_piece_px, or
+// when they are small curls: under min_loop_px across and either more than twice as long as they are across (a
+// hook folded back on itself) or touching themselves (two points nearer on the page
+// than their strokes' half widths plus a quarter join_gap_px, but three times that apart along the piece; an
+// end that snaps onto its own curl does not count as attached), a speck of closed paper or a folded wedge that
+// reads as a scribble.
 // Deterministic: the same pieces give the same result. Throws std::invalid_argument for negative or
 // non-finite distances or a role vector of the wrong size.
 std::vector<LinePiece> clean_lines(const std::vector<LinePiece>& pieces, const LineCleanupParams& params);

@@ -306,6 +306,7 @@ void check_copperplate_params(const CopperplateParams& p, const std::filesystem:
   require_in(p.depth_fade, 0, 1, file, where + ".depth_fade");
   require_in(p.half_level_below, 0, 1, file, where + ".half_level_below");
   require_in(p.tone_blur_mm, 0, 10, file, where + ".tone_blur_mm");
+  if (p.tone_curve) check_tone_curve(*p.tone_curve, file, where + ".tone_curve");
   require_in(p.min_gap_mm, 0, 100, file, where + ".min_gap_mm");
   require_in(p.cross_below, 0, 1, file, where + ".cross_below");
   if (p.cross_family) check_family(*p.cross_family, file, where + ".cross_family");
@@ -566,6 +567,14 @@ std::vector<EdgeChain> copperplate_chains_one_plane_at_a_time(const LevelField& 
   return sorted_chains(std::move(traced));
 }
 
+double copperplate_tone_width_pt(const CopperplateParams& p, double light, double spacing_mm, int families) {
+  if (!p.tone_curve) throw Error("copperplate_tone_width_pt: the params have no tone curve");
+  constexpr double kMmPerPt = 25.4 / 72;
+  const double t = tone_ink(*p.tone_curve, light);
+  const double per_family = 1 - std::pow(1 - t, 1.0 / std::max(1, families));
+  return std::clamp(spacing_mm * per_family / kMmPerPt, p.line.width_min_pt, p.line.width_max_pt);
+}
+
 Layer copperplate_layer(const GBuffers& g, const Camera& camera, const LightMap& light, std::uint8_t label,
                         const CopperplateParams& p, double page_mm_per_px, std::string name) {
   check_copperplate_params(p);
@@ -583,18 +592,20 @@ Layer copperplate_layer(const GBuffers& g, const Camera& camera, const LightMap&
     double below;              // drawn only where the light is below this (> 1: everywhere)
     const Image<float>* gap;   // the field's level gap, px (min_gap_mm)
     bool is_half;
+    bool has_half_levels;      // its family draws half levels (the main family, when half_level_below > 0)
   };
   std::vector<LineSet> sets;
   const LevelField main = copperplate_field(g, camera, label, plane_normal(p, camera), p, page_mm_per_px);
   const Image<float> main_gap = level_gap_px(main);
-  sets.push_back({copperplate_chains(main, 0), 2.0, &main_gap, false});
-  if (p.half_level_below > 0) sets.push_back({copperplate_chains(main, 0.5), p.half_level_below, &main_gap, true});
+  sets.push_back({copperplate_chains(main, 0), 2.0, &main_gap, false, p.half_level_below > 0});
+  if (p.half_level_below > 0)
+    sets.push_back({copperplate_chains(main, 0.5), p.half_level_below, &main_gap, true, true});
   LevelField cross;
   Image<float> cross_gap;
   if (p.cross_below > 0) {
     cross = copperplate_field(g, camera, label, cross_plane_normal(p, camera), p, page_mm_per_px);
     cross_gap = level_gap_px(cross);
-    sets.push_back({copperplate_chains(cross, 0), p.cross_below, &cross_gap, false});
+    sets.push_back({copperplate_chains(cross, 0), p.cross_below, &cross_gap, false, false});
   }
   const double min_gap_px = p.min_gap_mm / page_mm_per_px;
 
@@ -674,7 +685,17 @@ Layer copperplate_layer(const GBuffers& g, const Camera& camera, const LightMap&
           const double darkness = 1.0 - std::clamp(sample(light.blurred, q), 0.0, 1.0);
           const double t = depth_fraction(q);
           double width = p.line.width_pt;
-          if (p.line.width_from_light) width = p.line.width_min_pt + darkness * (p.line.width_max_pt - p.line.width_min_pt);
+          if (p.tone_curve) {
+            // The tone curve: the width over the spacing of this family's drawn lines at the node.
+            const double lit = sample(tone, q);
+            double spacing_mm = sample(*set.gap, q) * page_mm_per_px;
+            if (set.has_half_levels && lit < p.half_level_below && 0.5 * spacing_mm >= p.min_gap_mm) spacing_mm *= 0.5;
+            spacing_mm = std::max(spacing_mm, p.min_gap_mm);
+            const int families = p.cross_below > 0 && lit < p.cross_below ? 2 : 1;
+            width = copperplate_tone_width_pt(p, sample(light.blurred, q), spacing_mm, families);
+          } else if (p.line.width_from_light) {
+            width = p.line.width_min_pt + darkness * (p.line.width_max_pt - p.line.width_min_pt);
+          }
           if (p.line.width_from_depth) {
             const double by_depth = p.line.width_max_pt - t * (p.line.width_max_pt - p.line.width_min_pt);
             width = p.line.width_from_light ? 0.5 * (width + by_depth) : by_depth;

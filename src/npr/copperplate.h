@@ -18,6 +18,7 @@
 #include "gbuffer/gbuffers.h"
 #include "image/image.h"
 #include "light/light_map.h"
+#include "light/tone_curve.h"
 #include "lines/edge_chain.h"
 #include "npr/outline.h"
 
@@ -86,6 +87,12 @@ struct CopperplateParams {  // per interest label
   // Width and shade as for outlines (thesis 6.6.4: "rendered in exactly the same way"), waviness included.
   OutlineLabelParams line{0.3, true, false, 0.12, 0.45, 1.0, false, 0.35, 1.0, 0, 8};
   std::uint64_t seed = 1;  // waviness noise: derive_stream(seed, kCopperplateWaveStage, label)
+  // The tone curve (issue 19): when set, a line's width follows the target ink t = tone_ink(curve, light)
+  // instead of line.width_from_light: over the local spacing s of its family's drawn lines (page mm, halved
+  // where the half levels are drawn, at least min_gap_mm) with n families crossing there (2 below
+  // cross_below), the width is s (1 - (1 - t)^(1/n)), clamped to line.width_min_pt .. line.width_max_pt
+  // (copperplate_tone_width_pt), as an engraver swells the line into the shadow.
+  std::optional<ToneCurve> tone_curve;
   friend bool operator==(const CopperplateParams&, const CopperplateParams&) = default;
 };
 
@@ -144,6 +151,10 @@ std::vector<EdgeChain> copperplate_chains(const LevelField& field, double level_
 // The same chains the thesis's way, one plane at a time: a full marching-squares pass over all cells for each
 // level between the field's minimum and maximum, O(planes x pixels). The reference for tests and the benchmark.
 std::vector<EdgeChain> copperplate_chains_one_plane_at_a_time(const LevelField& field, double level_offset = 0);
+
+// The line width, pt, that gives the tone curve's ink at `light` for lines `spacing_mm` apart on the page in
+// `families` crossing families (see CopperplateParams::tone_curve); requires p.tone_curve.
+double copperplate_tone_width_pt(const CopperplateParams& p, double light, double spacing_mm, int families);
 
 // The label's copper-plate strokes as a layer named `name`: the main family's integer contours; where the light
 // is below half_level_below also its half levels; where below cross_below the crossing family's contours. Open

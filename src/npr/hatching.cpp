@@ -107,6 +107,23 @@ CurvatureDirection principal_direction(const GBuffers& g, const Camera& camera, 
   return out;
 }
 
+// The tone.
+
+HatchingTone hatching_tone(const HatchingParams& p, double light) {
+  if (!p.tone_curve) {
+    const double l = std::isnan(light) ? 1.0 : std::clamp(light, 0.0, 1.0);
+    const double keep = p.tone_high > p.tone_low ? std::clamp((p.tone_high - l) / (p.tone_high - p.tone_low), 0.0, 1.0)
+                                                 : (l <= p.tone_low ? 1.0 : 0.0);
+    return {keep, 1.0};
+  }
+  constexpr double kMmPerPt = 25.4 / 72, kMaxWidthFactor = 3;
+  const double stroke_mm2 = p.length_mm * p.width_pt * kMmPerPt * (1 - p.taper * (1 - p.taper_end_width));
+  const double full = stroke_mm2 / (p.spacing_mm * p.spacing_mm);  // area fraction of every point kept
+  const double needed = overlapping_area_for_ink(tone_ink(*p.tone_curve, light));
+  if (needed <= full) return {needed / full, 1.0};
+  return {1.0, std::min(kMaxWidthFactor, needed / full)};
+}
+
 // The layer.
 
 Layer hatching_layer(const GBuffers& g, const Camera& camera, const LightMap& light, std::uint8_t label,
@@ -126,7 +143,6 @@ Layer hatching_layer(const GBuffers& g, const Camera& camera, const LightMap& li
   if (region.is_empty()) return layer;
   const Eigen::Quaterniond camera_from_world = camera.world_from_camera.conjugate();
   const V2 static_a = direction_from_angle(p.angle_a_deg), static_b = direction_from_angle(p.angle_b_deg);
-  const double end_width = p.width_pt * p.taper_end_width;
   const int curvature_radius_px = static_cast<int>(std::clamp(std::lround(0.2 * length_px), 2L, 5L));
 
   Pcg32 rng = derive_stream(p.seed, kHatchingStage, label);
@@ -134,11 +150,19 @@ Layer hatching_layer(const GBuffers& g, const Camera& camera, const LightMap& li
   for (int j = 0; j < static_cast<int>(ny); ++j)
     for (int i = 0; i < static_cast<int>(nx); ++i) {
       // Placement: jitter, label, tone rule (every point draws three numbers, kept or not).
-      const double jx = rng.normal(), jy = rng.normal(), s = rng.uniform(p.tone_low, p.tone_high);
+      const double jx = rng.normal(), jy = rng.normal(), u = rng.uniform();
       const V2 c((i + 0.5 + p.jitter * jx) * spacing_px, (j + 0.5 + p.jitter * jy) * spacing_px);
       if (!region.contains(c)) continue;
       const int px = static_cast<int>(std::floor(c.x())), py = static_cast<int>(std::floor(c.y()));
-      if (light_at(light, px, py) > s) continue;
+      // Without a tone curve the thesis's rule: kept where the light is at most s ~ U[tone_low, tone_high].
+      double width_pt = p.width_pt;
+      if (p.tone_curve) {
+        const HatchingTone tone = hatching_tone(p, light_at(light, px, py));
+        if (u >= tone.keep) continue;
+        width_pt *= tone.width_factor;
+      } else if (light_at(light, px, py) > p.tone_low + (p.tone_high - p.tone_low) * u) {
+        continue;
+      }
 
       // Orientation.
       const V3 n_world = normal_at(g, label, c);
@@ -166,14 +190,15 @@ Layer hatching_layer(const GBuffers& g, const Camera& camera, const LightMap& li
       if ((b - a).norm() < 1e-6) continue;
       Stroke st;
       st.kind = CurveKind::Polyline;
+      const double end_width = width_pt * p.taper_end_width;
       if (p.taper == 0) {
-        st.nodes = {{a, p.width_pt, p.shade}, {b, p.width_pt, p.shade}};
+        st.nodes = {{a, width_pt, p.shade}, {b, width_pt, p.shade}};
       } else if (p.taper >= 0.5) {
-        st.nodes = {{a, end_width, p.shade}, {0.5 * (a + b), p.width_pt, p.shade}, {b, end_width, p.shade}};
+        st.nodes = {{a, end_width, p.shade}, {0.5 * (a + b), width_pt, p.shade}, {b, end_width, p.shade}};
       } else {
         st.nodes = {{a, end_width, p.shade},
-                    {a + p.taper * (b - a), p.width_pt, p.shade},
-                    {b - p.taper * (b - a), p.width_pt, p.shade},
+                    {a + p.taper * (b - a), width_pt, p.shade},
+                    {b - p.taper * (b - a), width_pt, p.shade},
                     {b, end_width, p.shade}};
       }
       layer.strokes.push_back(std::move(st));
@@ -198,6 +223,7 @@ void check_hatching_params(const HatchingParams& p, const std::filesystem::path&
   require_in(p.taper, 0, 0.5, file, where + ".taper");
   require_above(p.taper_end_width, 0, 1, file, where + ".taper_end_width");
   require_in(p.cross_below, 0, 1, file, where + ".cross_below");
+  if (p.tone_curve) check_tone_curve(*p.tone_curve, file, where + ".tone_curve");
   switch (p.orientation) {
     case HatchOrientation::Static:
     case HatchOrientation::Normal:

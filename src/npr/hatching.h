@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "drawing/drawing.h"
 #include "gbuffer/gbuffers.h"
 #include "light/light_map.h"
+#include "light/tone_curve.h"
 #include "npr/label_region.h"
 
 namespace siv {
@@ -50,6 +52,11 @@ struct HatchingParams {  // per interest label
                                  // taper_end_width; 0 = constant width (2 nodes), else 4 nodes; 0..0.5
   double taper_end_width = 0.25;  // width at the ends as a fraction of width_pt; (0, 1]
   std::uint64_t seed = 1;
+  // The tone curve (issue 19): when set, it replaces tone_high / tone_low. The target ink t =
+  // tone_ink(curve, light) is reached first by the share of grid points kept, then, above what every point
+  // at width_pt gives, by the strokes widening (at most 3 times): strokes overlap at random, so the area they
+  // need is a = -ln(1 - t) of the page (hatching_tone).
+  std::optional<ToneCurve> tone_curve;
   friend bool operator==(const HatchingParams&, const HatchingParams&) = default;
 };
 
@@ -57,6 +64,15 @@ struct HatchingParams {  // per interest label
 // finite, and tone_low > tone_high (field where + ".tone_low").
 void check_hatching_params(const HatchingParams& p, const std::filesystem::path& file = {},
                            const std::string& where = "hatching");
+
+// What the tone asks of the strokes at a blurred light value (with the tone curve): the probability 0..1 a
+// grid point is kept and the factor >= 1 on width_pt. The area of one stroke is length_mm times its width
+// times 1 - taper (1 - taper_end_width) (the tapered ends), over a grid cell of spacing_mm^2.
+struct HatchingTone {
+  double keep = 0;
+  double width_factor = 1;
+};
+HatchingTone hatching_tone(const HatchingParams& p, double light);
 
 // The strokes of one label as a layer named `name`: a grid over the image at spacing_mm / page_mm_per_px px,
 // each point jittered (Gaussian, jitter * spacing), kept where its pixel has `label`, lies inside the label's

@@ -170,6 +170,103 @@ std::vector<EdgeChain> concat(const std::vector<EdgeChain>& a, const std::vector
   return out;
 }
 
+// Whether image point p lies on a cut of `label`: a pixel of the label among the 3 x 3 around it is cut.
+bool on_cut(const GBuffers& g, const Eigen::Vector2d& p, std::uint8_t label) {
+  if (g.cut.empty()) return false;
+  const int cx = static_cast<int>(std::floor(p.x())), cy = static_cast<int>(std::floor(p.y()));
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int x = cx + dx, y = cy + dy;
+      if (g.label.contains(x, y) && g.label(x, y) == label && g.cut(x, y) != 0) return true;
+    }
+  return false;
+}
+
+// Splits `piece` where it runs along a cut: the runs off the cut go to `kept`, the runs on it to `cuts` (open
+// pieces both; a closed piece with no cut point stays whole and closed).
+void split_at_cuts(const GBuffers& g, std::uint8_t label, LinePiece piece, std::vector<LinePiece>& kept,
+                   std::vector<LinePiece>& cuts) {
+  const std::size_t n = piece.points.size();
+  std::vector<char> cut(n);
+  std::size_t first_cut = n;
+  for (std::size_t k = 0; k < n; ++k)
+    if ((cut[k] = on_cut(g, piece.points[k], label)) && first_cut == n) first_cut = k;
+  if (first_cut == n) {
+    kept.push_back(std::move(piece));
+    return;
+  }
+  // A closed piece is walked from a cut point once round, so no run is split by the start.
+  const std::size_t start = piece.closed ? first_cut : 0;
+  const std::size_t count = piece.closed ? n + 1 : n;
+  LinePiece run;
+  bool run_cut = cut[start] != 0;
+  const auto flush = [&] {
+    if (run.points.size() >= 2) (run_cut ? cuts : kept).push_back(run);
+    run = {};
+  };
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t k = (start + i) % n;
+    if ((cut[k] != 0) != run_cut) {
+      // The last point before the change starts the next run too, so the cut line meets the line it continues.
+      flush();
+      run_cut = cut[k] != 0;
+      if (i > 0) {
+        const std::size_t prev = (k + n - 1) % n;
+        run.points.push_back(piece.points[prev]);
+        run.role.push_back(piece.role[prev]);
+      }
+    }
+    run.points.push_back(piece.points[k]);
+    run.role.push_back(piece.role[k]);
+  }
+  flush();
+}
+
+// Section hatching of `label`'s cut faces: 45-degree lines every spacing_px (image px) across the region where
+// the cut face is seen, clipped to it exactly (even-odd over its marching-squares outline).
+std::vector<Stroke> cut_hatching(const GBuffers& g, std::uint8_t label, double spacing_px, double width_pt, double shade,
+                                 double min_length_px) {
+  std::vector<Stroke> out;
+  if (g.cut.empty()) return out;
+  Image<float> field(g.width(), g.height(), 0.0f);
+  bool any = false;
+  for (int y = 0; y < g.height(); ++y)
+    for (int x = 0; x < g.width(); ++x)
+      if (g.label(x, y) == label && g.cut(x, y) == kCutFace) field(x, y) = 1.0f, any = true;
+  if (!any) return out;
+  const ClipPath region = level_set_region(field, 0.5);
+  const Eigen::Vector2d dir = Eigen::Vector2d(1, -1).normalized(), across(dir.y() * -1, dir.x());  // rising lines
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const ClipSubpath& sp : region.subpaths)
+    for (const Eigen::Vector2d& p : sp.points) lo = std::min(lo, across.dot(p)), hi = std::max(hi, across.dot(p));
+  // Lines on a grid fixed to the image (not to the region), so a region that grows keeps its lines.
+  for (double c = std::ceil(lo / spacing_px) * spacing_px; c <= hi; c += spacing_px) {
+    std::vector<double> ts;
+    for (const ClipSubpath& sp : region.subpaths)
+      for (std::size_t i = 0; i < sp.points.size(); ++i) {
+        const Eigen::Vector2d& a = sp.points[i];
+        const Eigen::Vector2d& b = sp.points[(i + 1) % sp.points.size()];
+        const double sa = across.dot(a) - c, sb = across.dot(b) - c;
+        if ((sa < 0) == (sb < 0)) continue;
+        ts.push_back(dir.dot(a + (b - a) * (sa / (sa - sb))));
+      }
+    std::sort(ts.begin(), ts.end());
+    for (std::size_t i = 0; i + 1 < ts.size(); i += 2) {
+      if (ts[i + 1] - ts[i] < min_length_px) continue;
+      Stroke s;
+      for (const double t : {ts[i], ts[i + 1]}) {
+        StrokeNode node;
+        node.p = across * c + dir * t;
+        node.width_pt = width_pt;
+        node.shade = shade;
+        s.nodes.push_back(node);
+      }
+      out.push_back(std::move(s));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 bool operator==(const OutlineGlobalParams& a, const OutlineGlobalParams& b) {
@@ -184,7 +281,37 @@ bool operator==(const OutlineGlobalParams& a, const OutlineGlobalParams& b) {
          a.fit.corner_angle_deg == b.fit.corner_angle_deg && a.fit.max_iterations == b.fit.max_iterations &&
          a.min_length_px == b.min_length_px && a.ghost_mm == b.ghost_mm && a.join_gap_mm == b.join_gap_mm &&
          a.min_piece_mm == b.min_piece_mm && a.min_loop_mm == b.min_loop_mm && a.smooth_mm == b.smooth_mm &&
-         a.smooth_tolerance_mm == b.smooth_tolerance_mm;
+         a.smooth_tolerance_mm == b.smooth_tolerance_mm && a.page == b.page;
+}
+
+OutlineGlobalParams in_pixels(const OutlineGlobalParams& params, double page_mm_per_px) {
+  if (!(page_mm_per_px > 0) || !std::isfinite(page_mm_per_px))
+    throw InputError({}, "page_mm_per_px", "must be positive and finite");
+  OutlineGlobalParams p = params;
+  const OutlineGlobalParams::PageUnits& u = params.page;
+  const double px = 1 / page_mm_per_px;
+  const auto set = [](double& field, const std::optional<double>& value, double scale) {
+    if (value) field = *value * scale;
+  };
+  set(p.depth.sigma_px, u.depth_sigma_mm, px);
+  set(p.depth.min_length_px, u.depth_min_length_mm, px);
+  set(p.depth.junction_gap_px, u.depth_junction_gap_mm, px);
+  set(p.normal.sigma_px, u.normal_sigma_mm, px);
+  set(p.normal.high, u.normal_high_per_mm, page_mm_per_px);
+  set(p.normal.low, u.normal_low_per_mm, page_mm_per_px);
+  set(p.normal.min_length_px, u.normal_min_length_mm, px);
+  set(p.normal.junction_gap_px, u.normal_junction_gap_mm, px);
+  set(p.hausdorff_px, u.hausdorff_mm, px);
+  set(p.fit.tolerance_px, u.fit_tolerance_mm, px);
+  set(p.min_length_px, u.min_length_mm, px);
+  p.depth.sigma_px = std::min(p.depth.sigma_px, 10.0);
+  p.normal.sigma_px = std::min(p.normal.sigma_px, 10.0);
+  p.depth.junction_gap_px = std::min(p.depth.junction_gap_px, 20.0);
+  p.normal.junction_gap_px = std::min(p.normal.junction_gap_px, 20.0);
+  p.hausdorff_px = std::min(p.hausdorff_px, 20.0);
+  p.fit.tolerance_px = std::min(p.fit.tolerance_px, 20.0);
+  p.page = {};
+  return p;
 }
 
 void check_outline_params(const OutlineGlobalParams& p, const std::filesystem::path& file, const std::string& where) {
@@ -202,6 +329,26 @@ void check_outline_params(const OutlineGlobalParams& p, const std::filesystem::p
   require_in(p.min_loop_mm, 0, 50, file, where + ".min_loop_mm");
   require_in(p.smooth_mm, 0, 10, file, where + ".smooth_mm");
   require_in(p.smooth_tolerance_mm, 0, 1, file, where + ".smooth_tolerance_mm");
+  const OutlineGlobalParams::PageUnits& u = p.page;
+  const auto in = [&](const std::optional<double>& v, double lo, double hi, const std::string& field) {
+    if (v) require_in(*v, lo, hi, file, where + field);
+  };
+  in(u.depth_sigma_mm, 0, 2, ".depth.sigma_mm");
+  in(u.depth_min_length_mm, 0, 50, ".depth.min_length_mm");
+  in(u.depth_junction_gap_mm, 0, 2, ".depth.junction_gap_mm");
+  in(u.normal_sigma_mm, 0, 2, ".normal.sigma_mm");
+  in(u.normal_low_per_mm, 0, 1000, ".normal.low_per_mm");
+  in(u.normal_high_per_mm, 0, 1000, ".normal.high_per_mm");
+  if (u.normal_high_per_mm.has_value() != u.normal_low_per_mm.has_value())
+    throw InputError(file, where + (u.normal_high_per_mm ? ".normal.low_per_mm" : ".normal.high_per_mm"),
+                     "is missing: give high_per_mm and low_per_mm together");
+  if (u.normal_high_per_mm && !(*u.normal_high_per_mm > *u.normal_low_per_mm))
+    throw InputError(file, where + ".normal.high_per_mm", "must exceed low_per_mm");
+  in(u.normal_min_length_mm, 0, 50, ".normal.min_length_mm");
+  in(u.normal_junction_gap_mm, 0, 2, ".normal.junction_gap_mm");
+  in(u.hausdorff_mm, 0, 2, ".hausdorff_mm");
+  if (u.fit_tolerance_mm) require_above(*u.fit_tolerance_mm, 0, 2, file, where + ".fit_tolerance_mm");
+  in(u.min_length_mm, 0, 50, ".min_length_mm");
 }
 
 void check_outline_params(const OutlineLabelParams& p, const std::filesystem::path& file, const std::string& where) {
@@ -222,6 +369,9 @@ void check_outline_params(const OutlineLabelParams& p, const std::filesystem::pa
   require_in(p.light_swell, 0, 0.9, file, where + ".light_swell");
   require_in(p.taper_mm, 0, 20, file, where + ".taper_mm");
   require_in(p.taper_end, 0.05, 1, file, where + ".taper_end");
+  require_above(p.cut_width_pt, 0, 50, file, where + ".cut_width_pt");
+  require_in(p.cut_shade, 0, 1, file, where + ".cut_shade");
+  require_in(p.cut_hatch_spacing_mm, 0.1, 10, file, where + ".cut_hatch_spacing_mm");
 }
 
 OutlineEdges detect_outline_edges(const GBuffers& g, const Camera& camera, const OutlineGlobalParams& params) {
@@ -310,7 +460,8 @@ Layer outline_layer(const OutlineEdges& edges, const GBuffers& g, const LightMap
   // The pieces of this label: its silhouettes whole (against the paper, or an occluding contour where another
   // label lies across them), its depth edges (occluding contours) and normal edges (creases) where its pixel is
   // in front.
-  std::vector<LinePiece> pieces;
+  // Where the volume's border cuts the label, the lines stop; the runs along the cut go to cut_runs.
+  std::vector<LinePiece> pieces, cut_runs;
   for (std::size_t i = 0; i < edges.silhouettes.size(); ++i)
     if (edges.silhouette_label[i] == label) {
       const EdgeChain& c = edges.silhouettes[i];
@@ -319,14 +470,19 @@ Layer outline_layer(const OutlineEdges& edges, const GBuffers& g, const LightMap
       paper = majority_along(c, paper, 4.0);
       LinePiece p{c.points, {}, c.closed};
       for (const char f : paper) p.role.push_back(f ? LineRole::Silhouette : LineRole::Contour);
-      pieces.push_back(std::move(p));
+      split_at_cuts(g, label, std::move(p), pieces, cut_runs);
     }
   for (const auto* set : {&edges.depth, &edges.normal}) {
     const LineRole role = set == &edges.depth ? LineRole::Contour : LineRole::Crease;
     for (const EdgeChain& c : *set) {
       LinePiece run;
       const auto flush = [&] {
-        if (run.points.size() >= 2 && piece_length(run) >= global.min_length_px) pieces.push_back(run);
+        if (run.points.size() >= 2 && piece_length(run) >= global.min_length_px) {
+          std::vector<LinePiece> kept;
+          split_at_cuts(g, label, std::move(run), kept, cut_runs);
+          for (LinePiece& k : kept)
+            if (piece_length(k) >= global.min_length_px) pieces.push_back(std::move(k));
+        }
         run = {};
       };
       for (std::size_t k = 0; k < c.points.size(); ++k) {
@@ -404,7 +560,7 @@ Layer outline_layer(const OutlineEdges& edges, const GBuffers& g, const LightMap
       double width = lp.width_pt;
       if (lp.weight_by_role) {
         width = role_width[static_cast<int>(role)];
-        if (lp.width_from_light) width *= 1 + lp.light_swell * (2 * darkness - 1);
+        if (lp.width_from_light) width *= 1 + lp.light_swell * darkness;  // swells in shadow, never thins
         if (lp.width_from_depth) width *= 1 + lp.light_swell * (1 - 2 * t_depth);
       } else {
         if (lp.width_from_light) width = lp.width_min_pt + darkness * (lp.width_max_pt - lp.width_min_pt);
@@ -423,6 +579,32 @@ Layer outline_layer(const OutlineEdges& edges, const GBuffers& g, const LightMap
       s.nodes.push_back(n);
     }
     layer.strokes.push_back(std::move(s));
+  }
+
+  // The cut, drawn as its style says: a light constant line along it, and the section hatched.
+  if (lp.cut != CutStyle::None) {
+    const CurveSmoothingParams straight{global.smooth_mm * px_per_mm, global.smooth_tolerance_mm * px_per_mm,
+                                        global.fit.corner_angle_deg};
+    for (LinePiece& run : cut_runs) {
+      if (piece_length(run) < global.min_piece_mm * px_per_mm * 0.5) continue;
+      const BezierChain fit = fit_bezier_chain(smooth_curve(run.points, false, straight), false, global.fit);
+      if (fit.nodes.size() < 2) continue;
+      Stroke s;
+      s.kind = CurveKind::Bezier;
+      s.controls = fit.controls;
+      for (const Eigen::Vector2d& p : fit.nodes) {
+        StrokeNode n;
+        n.p = p;
+        n.width_pt = lp.cut_width_pt;
+        n.shade = lp.cut_shade;
+        s.nodes.push_back(n);
+      }
+      layer.strokes.push_back(std::move(s));
+    }
+    if (lp.cut == CutStyle::Hatch)
+      for (Stroke& s : cut_hatching(g, label, lp.cut_hatch_spacing_mm * px_per_mm, lp.cut_width_pt, lp.cut_shade,
+                                    0.3 * px_per_mm))
+        layer.strokes.push_back(std::move(s));
   }
   return layer;
 }

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,31 @@ struct OutlineGlobalParams {  // for the whole image (edge detection runs once o
   // (0..1): the stated tolerance against the traced surface outline. Corners sharper than corner_angle_deg stay.
   double smooth_mm = 1.0;
   double smooth_tolerance_mm = 0.05;
+  // The page-millimetre forms of the G-buffer pixel parameters above. A style that gives them finds the same
+  // lines at every G-buffer size (a 1024 px preview, a 2048 px export, a 4096 px poster): in_pixels() turns
+  // them into the px fields for one size. Unset: the px field holds as given. The normal edges' thresholds
+  // are then a change of the unit normal per page mm (the depth edges' thresholds are slopes, the same in
+  // any unit).
+  struct PageUnits {
+    std::optional<double> depth_sigma_mm, depth_min_length_mm, depth_junction_gap_mm;
+    std::optional<double> normal_sigma_mm, normal_high_per_mm, normal_low_per_mm, normal_min_length_mm,
+        normal_junction_gap_mm;
+    std::optional<double> hausdorff_mm, fit_tolerance_mm, min_length_mm;
+    friend bool operator==(const PageUnits&, const PageUnits&) = default;
+  } page;
   friend bool operator==(const OutlineGlobalParams& a, const OutlineGlobalParams& b);
+};
+
+// The parameters for a G-buffer of `page_mm_per_px`: every page-mm parameter turned into the px field it
+// stands for (sigmas capped at the detector's 10 px), `page` cleared. Throws InputError for a page scale
+// that is not positive and finite.
+OutlineGlobalParams in_pixels(const OutlineGlobalParams& params, double page_mm_per_px);
+
+// How a label draws its cut faces (GBuffers::cut: where the volume's border cuts the segment).
+enum class CutStyle {
+  None,   // the line stops short of the cut
+  Line,   // a light line along the cut (cut_width_pt, cut_shade)
+  Hatch,  // that line, and the cut face where it is seen hatched as a section (an anatomical cut-away)
 };
 
 struct OutlineLabelParams {  // per interest label
@@ -67,8 +92,9 @@ struct OutlineLabelParams {  // per interest label
   double wave_length_mm = 8;                 // its wavelength along the line, page mm; 0.5..500
   // Weight by role (outlines only; the copper-plate "line" ignores these): with weight_by_role the width is the
   // role's width, the outline against the paper heaviest, occluding contours (depth edges, outlines between two
-  // labels) next, creases (normal edges) thinnest; width_from_light / width_from_depth then swell it by up to
-  // +-light_swell (0..0.9: darker or nearer wider), and width_pt, width_min_pt, width_max_pt are unused.
+  // labels) next, creases (normal edges) thinnest; width_from_light swells it by up to +light_swell in shadow
+  // (x (1 + light_swell darkness): a lit line keeps its role's width, so the roles never cross), width_from_depth
+  // by +-light_swell (nearer wider); width_pt, width_min_pt, width_max_pt are then unused.
   bool weight_by_role = true;
   double silhouette_width_pt = 1.25, contour_width_pt = 0.7, crease_width_pt = 0.4;  // > 0
   double light_swell = 0.15;
@@ -76,6 +102,10 @@ struct OutlineLabelParams {  // per interest label
   // taper_end times its width (0.05..1).
   double taper_mm = 1.2;
   double taper_end = 0.25;
+  // Cut faces: the style, the line's width (pt, > 0) and ink (0..1), the section hatching's spacing (page mm,
+  // 0.1..10) at 45 degrees.
+  CutStyle cut = CutStyle::None;
+  double cut_width_pt = 0.3, cut_shade = 0.6, cut_hatch_spacing_mm = 0.6;
   friend bool operator==(const OutlineLabelParams&, const OutlineLabelParams&) = default;
 };
 

@@ -21,6 +21,7 @@ namespace {
 
 using V2 = Eigen::Vector2d;
 
+constexpr double kPi = 3.14159265358979323846;
 constexpr double kMinFraction = 0.02;     // floor of f in the repulsion radius (bounds the search)
 constexpr double kHexSpacing = 1.0746;    // sqrt(2 / sqrt(3)): neighbour distance of a hexagonal lattice of density 1
 
@@ -54,6 +55,21 @@ double stipple_density_fraction(const StippleParams& p, double light) {
   return std::clamp((p.tone_high - l) / (p.tone_high - p.tone_low), 0.0, 1.0);
 }
 
+StippleTone stipple_tone(const StippleParams& p, double light) {
+  if (!p.tone_curve) {
+    const double f = stipple_density_fraction(p, light);
+    return {f, p.radius_from_tone ? p.radius_min_pt + f * (p.radius_max_pt - p.radius_min_pt) : p.radius_pt};
+  }
+  // Ink of non-overlapping dots (the relaxation spreads them): f pi r^2 / spacing^2.
+  constexpr double kMmPerPt = 25.4 / 72;
+  const double t = tone_ink(*p.tone_curve, light);
+  const double r0_mm = p.radius_pt * kMmPerPt;
+  const double full = kPi * r0_mm * r0_mm / (p.spacing_mm * p.spacing_mm);
+  if (t <= full) return {t / full, p.radius_pt};
+  const double r_mm = std::min(0.6 * p.spacing_mm, p.spacing_mm * std::sqrt(t / kPi));
+  return {1.0, std::max(p.radius_pt, r_mm / kMmPerPt)};
+}
+
 Layer stipple_layer(const GBuffers& g, const Camera& /*camera*/, const LightMap& light, std::uint8_t label,
                     const StippleParams& p, double page_mm_per_px, std::string name) {
   check_stipple_params(p);
@@ -70,7 +86,7 @@ Layer stipple_layer(const GBuffers& g, const Camera& /*camera*/, const LightMap&
   const LabelRegion region(g, label, std::clamp(s_px, 2.0, 64.0));
   if (region.is_empty()) return layer;
   auto fraction_at = [&](const V2& q) {
-    return stipple_density_fraction(p, light.blurred(static_cast<int>(q.x()), static_cast<int>(q.y())));
+    return stipple_tone(p, light.blurred(static_cast<int>(q.x()), static_cast<int>(q.y()))).fraction;
   };
 
   // Placement: one point uniformly in each grid cell, kept with probability f (three draws per cell).
@@ -125,8 +141,7 @@ Layer stipple_layer(const GBuffers& g, const Camera& /*camera*/, const LightMap&
   // The dots, radius by the tone at the final place.
   layer.dots.reserve(pos.size());
   for (const V2& q : pos) {
-    const double f = fraction_at(q);
-    const double r_pt = p.radius_from_tone ? p.radius_min_pt + f * (p.radius_max_pt - p.radius_min_pt) : p.radius_pt;
+    const double r_pt = stipple_tone(p, light.blurred(static_cast<int>(q.x()), static_cast<int>(q.y()))).radius_pt;
     layer.dots.push_back(Dot{q, r_pt, p.shade});
   }
   return layer;
@@ -143,6 +158,7 @@ void check_stipple_params(const StippleParams& p, const std::filesystem::path& f
   if (p.radius_min_pt > p.radius_max_pt) throw InputError(file, where + ".radius_min_pt", "must not exceed radius_max_pt");
   require_in(p.shade, 0, 1, file, where + ".shade");
   require_int_in(p.relaxation_iterations, 0, 100, file, where + ".relaxation_iterations");
+  if (p.tone_curve) check_tone_curve(*p.tone_curve, file, where + ".tone_curve");
 }
 
 }  // namespace siv

@@ -6,12 +6,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "camera/camera.h"
 #include "drawing/drawing.h"
 #include "gbuffer/gbuffers.h"
 #include "light/light_map.h"
+#include "light/tone_curve.h"
 
 namespace siv {
 
@@ -28,6 +30,11 @@ struct StippleParams {  // per interest label
   double shade = 1.0;        // ink 0..1
   int relaxation_iterations = 6;  // repulsion steps after placement; 0 = the thinned jittered grid; 0..100
   std::uint64_t seed = 1;
+  // The tone curve (issue 19): when set, it replaces tone_high / tone_low and radius_from_tone. The target
+  // ink t = tone_ink(curve, light) is reached first by density at radius_pt (f = t / c1, c1 = pi r^2 /
+  // spacing^2 the ink of every grid point kept), then, above c1, by every point kept and the radius growing
+  // to spacing sqrt(t / pi) (at most 0.6 spacing), as a stippler's dots grow and merge in the core shadow.
+  std::optional<ToneCurve> tone_curve;
   friend bool operator==(const StippleParams&, const StippleParams&) = default;
 };
 
@@ -36,8 +43,17 @@ struct StippleParams {  // per interest label
 void check_stipple_params(const StippleParams& p, const std::filesystem::path& file = {},
                           const std::string& where = "stipple");
 
-// The density fraction 0..1 of the tone mapping above for a blurred light value (NaN reads as 1).
+// The density fraction 0..1 of the tone mapping above for a blurred light value (NaN reads as 1), without
+// the tone curve.
 double stipple_density_fraction(const StippleParams& p, double light);
+
+// What the tone asks of the dots at a blurred light value: the fraction 0..1 of grid points kept and the dot
+// radius, pt (with the tone curve, or the thesis's rule and radius_from_tone without it).
+struct StippleTone {
+  double fraction = 0;
+  double radius_pt = 0;
+};
+StippleTone stipple_tone(const StippleParams& p, double light);
 
 // The dots of one label as a layer named `name` (image px centres): a grid at spacing_mm / page_mm_per_px px,
 // each point jittered uniformly within its cell and kept with probability f (the light at its pixel) where

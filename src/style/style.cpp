@@ -132,7 +132,8 @@ void read_light(const Reader& r, const json& v, Style& s) {
   r.expect_object(v, "light");
   r.only_keys(v, "light",
               {"theta_deg", "phi_deg", "ambient", "diffuse", "specular", "specular_exponent", "value_weight",
-               "blur_sigma_mm", "wrap", "fill", "fill_theta_deg", "fill_phi_offset_deg", "blur_stops_at_edges"});
+               "blur_sigma_mm", "wrap", "fill", "fill_theta_deg", "fill_phi_offset_deg", "blur_stops_at_edges",
+               "ao_strength", "ao_radius_mm"});
   LightParams& l = s.light;
   const std::pair<const char*, double*> fields[] = {
       {"theta_deg", &l.theta_deg},       {"phi_deg", &l.phi_deg},
@@ -140,12 +141,14 @@ void read_light(const Reader& r, const json& v, Style& s) {
       {"specular", &l.specular},         {"specular_exponent", &l.specular_exponent},
       {"value_weight", &l.value_weight}, {"blur_sigma_mm", &s.light_blur_sigma_mm},
       {"wrap", &l.wrap},                 {"fill", &l.fill},
-      {"fill_theta_deg", &l.fill_theta_deg}, {"fill_phi_offset_deg", &l.fill_phi_offset_deg}};
+      {"fill_theta_deg", &l.fill_theta_deg}, {"fill_phi_offset_deg", &l.fill_phi_offset_deg},
+      {"ao_strength", &l.ao_strength},   {"ao_radius_mm", &s.light_ao_radius_mm}};
   for (const auto& [key, field] : fields) r.read_number(v, "light", key, *field);
   if (const json* b = Reader::optional(v, "blur_stops_at_edges"))
     l.blur_stops_at_edges = r.boolean(*b, "light.blur_stops_at_edges");
   check_light_params(l, r.file, "light");
   require_in(s.light_blur_sigma_mm, 0, 20, r.file, "light.blur_sigma_mm");
+  require_in(s.light_ao_radius_mm, 0, 20, r.file, "light.ao_radius_mm");
 }
 
 // A technique's value: an object of its parameters (true), or false (off, returns false); anything else fails.
@@ -156,6 +159,25 @@ bool is_technique_object(const Reader& r, const json& v, const std::string& path
   }
   if (!v.is_object()) r.fail(path, std::string("must be an object of parameters or false, found ") + Reader::type_name(v));
   return true;
+}
+
+// A technique's "tone_curve" (issue 19): an object {"white", "black", "gamma", "ink_max"}, or false (none).
+std::optional<ToneCurve> read_tone_curve(const Reader& r, const json& v, const std::string& path) {
+  if (v.is_boolean() && !v.get<bool>()) return std::nullopt;
+  if (!v.is_object()) r.fail(path, std::string("must be an object {white, black, gamma, ink_max} or false, found ") + Reader::type_name(v));
+  r.only_keys(v, path, {"white", "black", "gamma", "ink_max"});
+  ToneCurve c;
+  r.read_number(v, path, "white", c.white);
+  r.read_number(v, path, "black", c.black);
+  r.read_number(v, path, "gamma", c.gamma);
+  r.read_number(v, path, "ink_max", c.ink_max);
+  check_tone_curve(c, r.file, path);
+  return c;
+}
+
+json tone_curve_json(const std::optional<ToneCurve>& c) {
+  if (!c) return false;
+  return {{"white", c->white}, {"black", c->black}, {"gamma", c->gamma}, {"ink_max", c->ink_max}};
 }
 
 std::optional<ShadingLabelParams> read_shading_technique(const Reader& r, const json& v,
@@ -172,7 +194,7 @@ std::optional<HatchingParams> read_hatching_technique(const Reader& r, const jso
   if (!is_technique_object(r, v, path)) return std::nullopt;
   r.only_keys(v, path, {"spacing_mm", "jitter", "tone_high", "tone_low", "length_mm", "width_pt", "shade", "orientation",
                         "angle_a_deg", "angle_b_deg", "foreshorten", "foreshorten_min", "taper", "taper_end_width",
-                        "cross_below"});
+                        "cross_below", "tone_curve"});
   HatchingParams p;
   for (const auto& [key, field] : std::initializer_list<std::pair<const char*, double*>>{
            {"spacing_mm", &p.spacing_mm}, {"jitter", &p.jitter}, {"tone_high", &p.tone_high}, {"tone_low", &p.tone_low},
@@ -190,6 +212,7 @@ std::optional<HatchingParams> read_hatching_technique(const Reader& r, const jso
                                              },
                                              {"static", "normal", "curvature"});
   if (const json* b = Reader::optional(v, "foreshorten")) p.foreshorten = r.boolean(*b, path + ".foreshorten");
+  if (const json* c = Reader::optional(v, "tone_curve")) p.tone_curve = read_tone_curve(r, *c, path + ".tone_curve");
   check_hatching_params(p, r.file, path);
   return p;
 }
@@ -197,7 +220,7 @@ std::optional<HatchingParams> read_hatching_technique(const Reader& r, const jso
 std::optional<StippleParams> read_stipple_technique(const Reader& r, const json& v, const std::string& path) {
   if (!is_technique_object(r, v, path)) return std::nullopt;
   r.only_keys(v, path, {"spacing_mm", "tone_high", "tone_low", "radius_pt", "radius_from_tone", "radius_min_pt",
-                        "radius_max_pt", "shade", "relaxation_iterations"});
+                        "radius_max_pt", "shade", "relaxation_iterations", "tone_curve"});
   StippleParams p;
   for (const auto& [key, field] : std::initializer_list<std::pair<const char*, double*>>{
            {"spacing_mm", &p.spacing_mm}, {"tone_high", &p.tone_high}, {"tone_low", &p.tone_low}, {"radius_pt", &p.radius_pt},
@@ -206,6 +229,7 @@ std::optional<StippleParams> read_stipple_technique(const Reader& r, const json&
   if (const json* b = Reader::optional(v, "radius_from_tone")) p.radius_from_tone = r.boolean(*b, path + ".radius_from_tone");
   if (const json* i = Reader::optional(v, "relaxation_iterations"))
     p.relaxation_iterations = static_cast<int>(r.integer(*i, path + ".relaxation_iterations", 0, 100));
+  if (const json* c = Reader::optional(v, "tone_curve")) p.tone_curve = read_tone_curve(r, *c, path + ".tone_curve");
   check_stipple_params(p, r.file, path);
   return p;
 }
@@ -227,7 +251,7 @@ json hatching_json(const HatchingParams& p) {
           {"angle_a_deg", p.angle_a_deg}, {"angle_b_deg", p.angle_b_deg},
           {"foreshorten", p.foreshorten}, {"foreshorten_min", p.foreshorten_min},
           {"taper", p.taper},             {"taper_end_width", p.taper_end_width},
-          {"cross_below", p.cross_below}};
+          {"cross_below", p.cross_below},   {"tone_curve", tone_curve_json(p.tone_curve)}};
 }
 
 json plane_family_json(const PlaneFamily& f) {
@@ -242,7 +266,7 @@ json stipple_json(const StippleParams& p) {
   return {{"spacing_mm", p.spacing_mm},         {"tone_high", p.tone_high},         {"tone_low", p.tone_low},
           {"radius_pt", p.radius_pt},           {"radius_from_tone", p.radius_from_tone},
           {"radius_min_pt", p.radius_min_pt},   {"radius_max_pt", p.radius_max_pt}, {"shade", p.shade},
-          {"relaxation_iterations", p.relaxation_iterations}};
+          {"relaxation_iterations", p.relaxation_iterations}, {"tone_curve", tone_curve_json(p.tone_curve)}};
 }
 
 // A line style (outlines, and the copper-plate lines' "line"), missing keys taking `p`'s values.
@@ -252,8 +276,20 @@ std::optional<OutlineLabelParams> read_outline_technique(const Reader& r, const 
   r.only_keys(v, path, {"width_pt", "width_from_light", "width_from_depth", "width_min_pt", "width_max_pt", "shade",
                         "shade_from_light", "shade_min", "shade_max", "wave_amplitude_mm", "wave_length_mm",
                         "weight_by_role", "silhouette_width_pt", "contour_width_pt", "crease_width_pt", "light_swell",
-                        "taper_mm", "taper_end"});
+                        "taper_mm", "taper_end", "cut", "cut_width_pt", "cut_shade", "cut_hatch_spacing_mm"});
   r.read_number(v, path, "silhouette_width_pt", p.silhouette_width_pt);
+  if (const json* c = Reader::optional(v, "cut"))
+    p.cut = r.name<CutStyle>(*c, path + ".cut",
+                             [](std::string_view n) -> std::optional<CutStyle> {
+                               if (n == "none") return CutStyle::None;
+                               if (n == "line") return CutStyle::Line;
+                               if (n == "hatch") return CutStyle::Hatch;
+                               return std::nullopt;
+                             },
+                             {"none", "line", "hatch"});
+  r.read_number(v, path, "cut_width_pt", p.cut_width_pt);
+  r.read_number(v, path, "cut_shade", p.cut_shade);
+  r.read_number(v, path, "cut_hatch_spacing_mm", p.cut_hatch_spacing_mm);
   r.read_number(v, path, "contour_width_pt", p.contour_width_pt);
   r.read_number(v, path, "crease_width_pt", p.crease_width_pt);
   r.read_number(v, path, "light_swell", p.light_swell);
@@ -304,7 +340,8 @@ std::optional<CopperplateParams> read_copperplate_technique(const Reader& r, con
   if (!is_technique_object(r, v, path)) return std::nullopt;
   r.only_keys(v, path, {"family", "spacing_mode", "spacing_mm", "phase", "depth_jump_px", "highlight_cutoff",
                         "depth_cutoff", "depth_fade", "half_level_below", "tone_blur_mm", "cross_below", "min_gap_mm",
-                        "cross_family", "cross_turn_deg", "fit_bezier", "fit_tolerance_px", "min_length_px", "line"});
+                        "cross_family", "cross_turn_deg", "fit_bezier", "fit_tolerance_px", "min_length_px", "line",
+                        "tone_curve"});
   CopperplateParams p;
   if (const json* f = Reader::optional(v, "family")) p.family = read_plane_family(r, *f, path + ".family");
   if (const json* m = Reader::optional(v, "spacing_mode"))
@@ -325,6 +362,7 @@ std::optional<CopperplateParams> read_copperplate_technique(const Reader& r, con
   if (const json* f = Reader::optional(v, "cross_family"); f && !f->is_null())
     p.cross_family = read_plane_family(r, *f, path + ".cross_family");
   if (const json* b = Reader::optional(v, "fit_bezier")) p.fit_bezier = r.boolean(*b, path + ".fit_bezier");
+  if (const json* c = Reader::optional(v, "tone_curve")) p.tone_curve = read_tone_curve(r, *c, path + ".tone_curve");
   if (const json* l = Reader::optional(v, "line")) {
     if (!l->is_object()) r.fail(path + ".line", std::string("must be an object of line parameters, found ") + Reader::type_name(*l));
     p.line = *read_outline_technique(r, *l, path + ".line", p.line);
@@ -333,30 +371,54 @@ std::optional<CopperplateParams> read_copperplate_technique(const Reader& r, con
   return p;
 }
 
-CannyParams read_canny(const Reader& r, const json& v, const std::string& path, CannyParams p) {
+// One of a pair of keys (a G-buffer px form and a page mm form): at most one may be given.
+void read_px_or_mm(const Reader& r, const json& v, const std::string& path, const char* px_key, double& px_field,
+                   const char* mm_key, std::optional<double>& mm_field) {
+  if (Reader::optional(v, px_key) && Reader::optional(v, mm_key))
+    throw InputError(r.file, path + "." + mm_key, std::string("give ") + px_key + " or " + mm_key + ", not both");
+  r.read_number(v, path, px_key, px_field);
+  if (const json* m = Reader::optional(v, mm_key)) mm_field = r.number(*m, path + "." + mm_key);
+}
+
+// An edge detector's block; `normal` blocks may give their thresholds per page mm (high_per_mm, low_per_mm).
+CannyParams read_canny(const Reader& r, const json& v, const std::string& path, CannyParams p, bool normal,
+                       OutlineGlobalParams::PageUnits& u) {
   r.expect_object(v, path);
-  r.only_keys(v, path, {"sigma_px", "high", "low", "min_length_px", "junction_gap_px"});
-  r.read_number(v, path, "sigma_px", p.sigma_px);
-  r.read_number(v, path, "high", p.high);
-  r.read_number(v, path, "low", p.low);
-  r.read_number(v, path, "min_length_px", p.min_length_px);
-  r.read_number(v, path, "junction_gap_px", p.junction_gap_px);
+  if (normal)
+    r.only_keys(v, path, {"sigma_px", "sigma_mm", "high", "low", "high_per_mm", "low_per_mm", "min_length_px",
+                          "min_length_mm", "junction_gap_px", "junction_gap_mm"});
+  else
+    r.only_keys(v, path, {"sigma_px", "sigma_mm", "high", "low", "min_length_px", "min_length_mm", "junction_gap_px",
+                          "junction_gap_mm"});
+  read_px_or_mm(r, v, path, "sigma_px", p.sigma_px, "sigma_mm", normal ? u.normal_sigma_mm : u.depth_sigma_mm);
+  read_px_or_mm(r, v, path, "min_length_px", p.min_length_px, "min_length_mm",
+                normal ? u.normal_min_length_mm : u.depth_min_length_mm);
+  read_px_or_mm(r, v, path, "junction_gap_px", p.junction_gap_px, "junction_gap_mm",
+                normal ? u.normal_junction_gap_mm : u.depth_junction_gap_mm);
+  if (normal) {
+    read_px_or_mm(r, v, path, "high", p.high, "high_per_mm", u.normal_high_per_mm);
+    read_px_or_mm(r, v, path, "low", p.low, "low_per_mm", u.normal_low_per_mm);
+  } else {
+    r.read_number(v, path, "high", p.high);
+    r.read_number(v, path, "low", p.low);
+  }
   return p;
 }
 
 OutlineGlobalParams read_outline_global(const Reader& r, const json& v) {
   r.expect_object(v, "outline");
   r.only_keys(v, "outline", {"silhouettes", "depth_edges", "normal_edges", "depth", "normal", "depth_jump_percent", "hausdorff_px",
-                             "dominance", "fit_tolerance_px", "corner_angle_deg", "fit_iterations", "min_length_px",
+                             "hausdorff_mm", "dominance", "fit_tolerance_px", "fit_tolerance_mm", "corner_angle_deg",
+                             "fit_iterations", "min_length_px", "min_length_mm",
                              "ghost_mm", "join_gap_mm", "min_piece_mm", "min_loop_mm", "smooth_mm", "smooth_tolerance_mm"});
   OutlineGlobalParams p;
   if (const json* b = Reader::optional(v, "silhouettes")) p.silhouettes = r.boolean(*b, "outline.silhouettes");
   if (const json* b = Reader::optional(v, "depth_edges")) p.depth_edges = r.boolean(*b, "outline.depth_edges");
   if (const json* b = Reader::optional(v, "normal_edges")) p.normal_edges = r.boolean(*b, "outline.normal_edges");
-  if (const json* c = Reader::optional(v, "depth")) p.depth = read_canny(r, *c, "outline.depth", p.depth);
-  if (const json* c = Reader::optional(v, "normal")) p.normal = read_canny(r, *c, "outline.normal", p.normal);
+  if (const json* c = Reader::optional(v, "depth")) p.depth = read_canny(r, *c, "outline.depth", p.depth, false, p.page);
+  if (const json* c = Reader::optional(v, "normal")) p.normal = read_canny(r, *c, "outline.normal", p.normal, true, p.page);
   r.read_number(v, "outline", "depth_jump_percent", p.depth_jump_percent);
-  r.read_number(v, "outline", "hausdorff_px", p.hausdorff_px);
+  read_px_or_mm(r, v, "outline", "hausdorff_px", p.hausdorff_px, "hausdorff_mm", p.page.hausdorff_mm);
   if (const json* d = Reader::optional(v, "dominance"))
     p.dominance = r.name<EdgeDominance>(*d, "outline.dominance",
                                         [](std::string_view n) -> std::optional<EdgeDominance> {
@@ -365,11 +427,11 @@ OutlineGlobalParams read_outline_global(const Reader& r, const json& v) {
                                           return std::nullopt;
                                         },
                                         {"depth", "normal"});
-  r.read_number(v, "outline", "fit_tolerance_px", p.fit.tolerance_px);
+  read_px_or_mm(r, v, "outline", "fit_tolerance_px", p.fit.tolerance_px, "fit_tolerance_mm", p.page.fit_tolerance_mm);
   r.read_number(v, "outline", "corner_angle_deg", p.fit.corner_angle_deg);
   if (const json* i = Reader::optional(v, "fit_iterations"))
     p.fit.max_iterations = static_cast<int>(r.integer(*i, "outline.fit_iterations", 0, 100));
-  r.read_number(v, "outline", "min_length_px", p.min_length_px);
+  read_px_or_mm(r, v, "outline", "min_length_px", p.min_length_px, "min_length_mm", p.page.min_length_mm);
   for (const auto& [key, field] : {std::pair{"ghost_mm", &p.ghost_mm}, {"join_gap_mm", &p.join_gap_mm},
                                    {"min_piece_mm", &p.min_piece_mm}, {"min_loop_mm", &p.min_loop_mm},
                                    {"smooth_mm", &p.smooth_mm}, {"smooth_tolerance_mm", &p.smooth_tolerance_mm}})
@@ -378,9 +440,23 @@ OutlineGlobalParams read_outline_global(const Reader& r, const json& v) {
   return p;
 }
 
-json canny_json(const CannyParams& c) {
-  return {{"sigma_px", c.sigma_px}, {"high", c.high}, {"low", c.low}, {"min_length_px", c.min_length_px},
-          {"junction_gap_px", c.junction_gap_px}};
+// A px field, or its page mm form where the style gave that.
+void put_px_or_mm(json& j, const char* px_key, double px, const char* mm_key, const std::optional<double>& mm) {
+  if (mm)
+    j[mm_key] = *mm;
+  else
+    j[px_key] = px;
+}
+
+json canny_json(const CannyParams& c, bool normal, const OutlineGlobalParams::PageUnits& u) {
+  json j = json::object();
+  put_px_or_mm(j, "sigma_px", c.sigma_px, "sigma_mm", normal ? u.normal_sigma_mm : u.depth_sigma_mm);
+  put_px_or_mm(j, "high", c.high, "high_per_mm", normal ? u.normal_high_per_mm : std::nullopt);
+  put_px_or_mm(j, "low", c.low, "low_per_mm", normal ? u.normal_low_per_mm : std::nullopt);
+  put_px_or_mm(j, "min_length_px", c.min_length_px, "min_length_mm", normal ? u.normal_min_length_mm : u.depth_min_length_mm);
+  put_px_or_mm(j, "junction_gap_px", c.junction_gap_px, "junction_gap_mm",
+               normal ? u.normal_junction_gap_mm : u.depth_junction_gap_mm);
+  return j;
 }
 
 json outline_label_json(const OutlineLabelParams& p) {
@@ -390,7 +466,9 @@ json outline_label_json(const OutlineLabelParams& p) {
           {"wave_amplitude_mm", p.wave_amplitude_mm}, {"wave_length_mm", p.wave_length_mm},
           {"weight_by_role", p.weight_by_role}, {"silhouette_width_pt", p.silhouette_width_pt},
           {"contour_width_pt", p.contour_width_pt}, {"crease_width_pt", p.crease_width_pt},
-          {"light_swell", p.light_swell}, {"taper_mm", p.taper_mm}, {"taper_end", p.taper_end}};
+          {"light_swell", p.light_swell}, {"taper_mm", p.taper_mm}, {"taper_end", p.taper_end},
+          {"cut", p.cut == CutStyle::None ? "none" : p.cut == CutStyle::Line ? "line" : "hatch"},
+          {"cut_width_pt", p.cut_width_pt}, {"cut_shade", p.cut_shade}, {"cut_hatch_spacing_mm", p.cut_hatch_spacing_mm}};
 }
 
 json copperplate_json(const CopperplateParams& p) {
@@ -411,7 +489,8 @@ json copperplate_json(const CopperplateParams& p) {
           {"fit_bezier", p.fit_bezier},
           {"fit_tolerance_px", p.fit_tolerance_px},
           {"min_length_px", p.min_length_px},
-          {"line", outline_label_json(p.line)}};
+          {"line", outline_label_json(p.line)},
+          {"tone_curve", tone_curve_json(p.tone_curve)}};
 }
 
 std::string read_label_name(const Reader& r, const json& v, const std::string& path) {
@@ -617,27 +696,28 @@ nlohmann::json style_to_json(const Style& s) {
                 {"value_weight", s.light.value_weight}, {"blur_sigma_mm", s.light_blur_sigma_mm},
                 {"wrap", s.light.wrap},                 {"fill", s.light.fill},
                 {"fill_theta_deg", s.light.fill_theta_deg}, {"fill_phi_offset_deg", s.light.fill_phi_offset_deg},
-                {"blur_stops_at_edges", s.light.blur_stops_at_edges}};
+                {"blur_stops_at_edges", s.light.blur_stops_at_edges},
+                {"ao_strength", s.light.ao_strength},   {"ao_radius_mm", s.light_ao_radius_mm}};
   j["shading"] = {{"shade_maximum", s.shading.shade_maximum}};
   const OutlineGlobalParams& o = s.outline;
   j["outline"] = {{"silhouettes", o.silhouettes},
                   {"depth_edges", o.depth_edges},
                   {"normal_edges", o.normal_edges},
-                  {"depth", canny_json(o.depth)},
-                  {"normal", canny_json(o.normal)},
+                  {"depth", canny_json(o.depth, false, o.page)},
+                  {"normal", canny_json(o.normal, true, o.page)},
                   {"depth_jump_percent", o.depth_jump_percent},
-                  {"hausdorff_px", o.hausdorff_px},
                   {"dominance", o.dominance == EdgeDominance::Depth ? "depth" : "normal"},
-                  {"fit_tolerance_px", o.fit.tolerance_px},
                   {"corner_angle_deg", o.fit.corner_angle_deg},
                   {"fit_iterations", o.fit.max_iterations},
-                  {"min_length_px", o.min_length_px},
                   {"ghost_mm", o.ghost_mm},
                   {"join_gap_mm", o.join_gap_mm},
                   {"min_piece_mm", o.min_piece_mm},
                   {"min_loop_mm", o.min_loop_mm},
                   {"smooth_mm", o.smooth_mm},
                   {"smooth_tolerance_mm", o.smooth_tolerance_mm}};
+  put_px_or_mm(j["outline"], "hausdorff_px", o.hausdorff_px, "hausdorff_mm", o.page.hausdorff_mm);
+  put_px_or_mm(j["outline"], "fit_tolerance_px", o.fit.tolerance_px, "fit_tolerance_mm", o.page.fit_tolerance_mm);
+  put_px_or_mm(j["outline"], "min_length_px", o.min_length_px, "min_length_mm", o.page.min_length_mm);
   json labels = json::object();
   if (s.default_label) labels["default"] = label_json(*s.default_label, true);
   for (const auto& [label, style] : s.labels) labels[std::to_string(label)] = label_json(style, false);

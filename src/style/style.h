@@ -77,8 +77,10 @@ struct Style {
   Polarity background = Polarity::BlackOnWhite;  // "white" (black ink on white paper) or "black" (white on black)
   std::uint64_t seed = 1;  // every seeded technique's noise (waviness, hatching, stippling); 0..2^53 - 1
   GBufferStyle gbuffer;
-  LightParams light = illustrators_light();  // its blur_sigma_px is not read from the file: see light_blur_sigma_mm
+  LightParams light = illustrators_light();  // its blur_sigma_px and ao_radius_px are not read from the file:
+                                             // see light_blur_sigma_mm and light_ao_radius_mm
   double light_blur_sigma_mm = 0.2;  // light-map blur on the page, mm (resolution independent); 0..20
+  double light_ao_radius_mm = 5;     // ambient occlusion's radius on the page, mm ("light.ao_radius_mm"); 0..20
   ShadingGlobalParams shading;
   OutlineGlobalParams outline;
   std::optional<LabelStyle> default_label;  // "labels.default": for every label not listed

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "gbuffer/raycast.h"
@@ -328,4 +329,119 @@ TEST_CASE("An open outline stroke tapers at both ends over taper_mm", "[outline]
   const Layer flat = outline_layer(detect_outline_edges(s.g, s.camera, gp), s.g, light, 1, lp, gp, 0.1, 1, "t");
   REQUIRE(flat.strokes.size() == 1);
   for (const StrokeNode& n : flat.strokes[0].nodes) CHECK(n.width_pt == Approx(lp.contour_width_pt));
+}
+
+namespace {
+
+// A ball of radius 14 mm cut by the volume's top and bottom faces (z = +-10 mm): the scan's ends cut it into a
+// slab with two flat cut faces, seen edge-on from the front and face-on from above.
+Scene cut_ball(ViewPreset view, int px) {
+  const Sphere ball{{0, 0, 0}, 14};
+  PhantomParams params;
+  params.size = {40, 40, 20};
+  params.edge_width_voxels = 1;
+  Scene s{make_phantom(ball, params), {}, {}, {}, {}};
+  s.seg = make_segmentation(s.volume);
+  const std::uint16_t id = add_segment(s.seg, "ball", std::nullopt, 1);
+  const Eigen::Affine3d world_from_voxel = s.volume.world_from_voxel();
+  const Size3 n = s.volume.size();
+  for (std::int64_t z = 0; z < n.z; ++z)
+    for (std::int64_t y = 0; y < n.y; ++y)
+      for (std::int64_t x = 0; x < n.x; ++x)
+        if (is_inside(ball, world_from_voxel * Eigen::Vector3d(double(x), double(y), double(z)))) s.seg.labels(x, y, z) = id;
+  s.camera = frame_box({-16, -16, -12}, {16, 16, 12}, view_rotation(view), Projection::Orthographic, px, px);
+  s.g = raycast(s.volume, s.seg, s.camera);
+  s.light = compute_light_map(s.g, s.camera, LightParams{});
+  return s;
+}
+
+// The length of a layer's strokes (straight between nodes) whose nodes both lie within `band` px of the rows
+// y0 or y1: what is drawn along the cuts of cut_ball seen from the front.
+double length_along_rows(const Layer& layer, double y0, double y1, double band) {
+  double len = 0;
+  for (const Stroke& s : layer.strokes)
+    for (std::size_t i = 0; i + 1 < s.nodes.size(); ++i) {
+      const Eigen::Vector2d a = s.nodes[i].p, b = s.nodes[i + 1].p;
+      const auto near = [&](const Eigen::Vector2d& p) { return std::min(std::abs(p.y() - y0), std::abs(p.y() - y1)) < band; };
+      if (near(a) && near(b)) len += (b - a).norm();
+    }
+  return len;
+}
+
+}  // namespace
+
+TEST_CASE("The volume's border cuts are marked in the G-buffers: near the cut, and the cut face itself", "[outline][cut]") {
+  const Scene front = cut_ball(ViewPreset::Anterior, 160);
+  int near = 0, middle_marked = 0;
+  for (int y = 0; y < front.g.height(); ++y)
+    for (int x = 0; x < front.g.width(); ++x) {
+      if (!front.g.is_hit(x, y)) continue;
+      if (front.g.cut(x, y) == 0) continue;
+      ++near;
+      // Within a voxel (and the mask's smoothing) of the cuts at z = +-10, never on the ball's own surface.
+      if (std::abs(front.g.world_mm(x, y).z()) < 8.4f) ++middle_marked;
+    }
+  CHECK(near > 50);
+  CHECK(middle_marked == 0);
+
+  const Scene top = cut_ball(ViewPreset::Superior, 160);
+  int face = 0, face_off_disc = 0;
+  for (int y = 0; y < top.g.height(); ++y)
+    for (int x = 0; x < top.g.width(); ++x)
+      if (top.g.is_hit(x, y) && top.g.cut(x, y) == kCutFace) {
+        ++face;
+        const Eigen::Vector3f p = top.g.world_mm(x, y);
+        if (std::hypot(p.x(), p.y()) > std::sqrt(14.0 * 14 - 10 * 10) + 1) ++face_off_disc;  // the disc r = 9.8 mm
+      }
+  CHECK(face > 1000);
+  CHECK(face_off_disc == 0);
+}
+
+TEST_CASE("Cut faces: the line stops, or a light line runs along the cut, or the section is hatched", "[outline][cut]") {
+  const Scene s = cut_ball(ViewPreset::Anterior, 200);
+  const OutlineGlobalParams gp;
+  const OutlineEdges e = detect_outline_edges(s.g, s.camera, gp);
+  int y0 = s.g.height(), y1 = -1, x0 = s.g.width(), x1 = -1;
+  for (int y = 0; y < s.g.height(); ++y)
+    for (int x = 0; x < s.g.width(); ++x)
+      if (s.g.is_hit(x, y)) y0 = std::min(y0, y), y1 = std::max(y1, y), x0 = std::min(x0, x), x1 = std::max(x1, x);
+  const double chord = x1 - x0;  // the cut's width: 2 sqrt(14^2 - 10^2) mm, most of the ball's width
+  OutlineLabelParams none, line;
+  line.cut = CutStyle::Line;
+  const Layer a = outline_layer(e, s.g, s.light, 1, none, gp, 0.1, 1, "a");
+  const Layer b = outline_layer(e, s.g, s.light, 1, line, gp, 0.1, 1, "b");
+  REQUIRE(!a.strokes.empty());
+  CHECK(length_along_rows(a, y0, y1 + 1, 3) < 0.1 * chord);  // no line along the cut: it stops
+  CHECK(length_along_rows(b, y0, y1 + 1, 3) > 1.4 * chord);  // both cuts drawn, nearly whole
+  int light_strokes = 0;
+  for (const Stroke& st : b.strokes)
+    if (st.nodes.front().width_pt == line.cut_width_pt && st.nodes.front().shade == line.cut_shade) ++light_strokes;
+  CHECK(light_strokes >= 2);
+
+  // From above the top cut face is seen: hatched at 45 degrees, every line inside the disc.
+  const Scene t = cut_ball(ViewPreset::Superior, 200);
+  OutlineLabelParams hatch;
+  hatch.cut = CutStyle::Hatch;
+  hatch.cut_hatch_spacing_mm = 1.0;
+  const double mm_per_px = 0.1;
+  const Layer h = outline_layer(detect_outline_edges(t.g, t.camera, gp), t.g, t.light, 1, hatch, gp, mm_per_px, 1, "h");
+  const Layer plain = outline_layer(detect_outline_edges(t.g, t.camera, gp), t.g, t.light, 1, none, gp, mm_per_px, 1, "p");
+  int hatch_lines = 0;
+  for (const Stroke& st : h.strokes) {
+    if (st.kind != CurveKind::Polyline || st.nodes.size() != 2) continue;
+    ++hatch_lines;
+    const Eigen::Vector2d d = st.nodes[1].p - st.nodes[0].p;
+    CHECK(std::abs(std::abs(d.x()) - std::abs(d.y())) < 1e-6 * d.norm());  // 45 degrees
+    for (const StrokeNode& n : st.nodes) {
+      const int x = static_cast<int>(std::floor(n.p.x())), y = static_cast<int>(std::floor(n.p.y()));
+      bool on_face = false;  // within 1.5 px of a cut-face pixel
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx)
+          on_face = on_face || (t.g.cut.contains(x + dx, y + dy) && t.g.cut(x + dx, y + dy) == kCutFace);
+      CHECK(on_face);
+    }
+  }
+  // The disc's diameter, 19.6 mm, over the spacing (1 mm of page, 10 px) times the pixels per mm of the volume.
+  CHECK(hatch_lines > 10);
+  CHECK(h.strokes.size() > plain.strokes.size() + 10);
 }

@@ -197,7 +197,7 @@ TEST_CASE("A style written to JSON reads back equal", "[style]") {
       CHECK(j.contains(key));
     CHECK(j["page"].size() == 5);
     CHECK(j["gbuffer"].size() == 8);
-    CHECK(j["light"].size() == 13);
+    CHECK(j["light"].size() == 15);
     CHECK(j["labels"]["default"].contains("draw"));
     CHECK(j["labels"]["default"].contains("shading"));
   }
@@ -663,6 +663,48 @@ TEST_CASE("Outline settings read, merge and round-trip, and their errors name th
   check_names(with("labels.1.outline.width_min_pt", 3), "labels.1.outline.width_min_pt");  // above max
   check_names(with("labels.1.outline.shade", 2), "labels.1.outline.shade");
   check_names(with("labels.1.outline", true), "labels.1.outline");
+}
+
+TEST_CASE("Outline settings in page mm read, round-trip, refuse their px twin and turn into px per size", "[style]") {
+  const json j = json::parse(R"({"format": "siv-style",
+    "outline": {"depth": {"sigma_mm": 0.08, "min_length_mm": 0.32, "junction_gap_mm": 0.16, "high": 12, "low": 5},
+                "normal": {"sigma_mm": 0.11, "high_per_mm": 6.5, "low_per_mm": 2.8},
+                "hausdorff_mm": 0.32, "fit_tolerance_mm": 0.032, "min_length_mm": 0.43}})");
+  const Style s = parse_style(j);
+  REQUIRE(s.outline.page.depth_sigma_mm);
+  CHECK(*s.outline.page.depth_sigma_mm == 0.08);
+  CHECK(*s.outline.page.normal_high_per_mm == 6.5);
+  CHECK(*s.outline.page.hausdorff_mm == 0.32);
+  CHECK(parse_style(style_to_json(s)) == s);
+  CHECK(style_to_json(s)["outline"].contains("hausdorff_mm"));
+  CHECK_FALSE(style_to_json(s)["outline"].contains("hausdorff_px"));
+
+  // Twice the pixels per mm: twice the px lengths, half the per-px normal thresholds; the depth slopes stay.
+  const OutlineGlobalParams a = in_pixels(s.outline, 0.1), b = in_pixels(s.outline, 0.05);
+  CHECK(a.depth.sigma_px == Approx(0.8));
+  CHECK(b.depth.sigma_px == Approx(1.6));
+  CHECK(b.normal.high == Approx(0.5 * a.normal.high));
+  CHECK(a.normal.high == Approx(0.65));
+  CHECK(b.depth.high == a.depth.high);
+  CHECK(b.hausdorff_px == Approx(2 * a.hausdorff_px));
+  CHECK(b.fit.tolerance_px == Approx(0.64));
+  CHECK(b.min_length_px == Approx(8.6));
+  CHECK(a.page == OutlineGlobalParams::PageUnits{});
+  // A style without page-mm keys is its own px form at every size.
+  CHECK(in_pixels(parse_style(json::parse(R"({"format": "siv-style"})")).outline, 0.05) ==
+        parse_style(json::parse(R"({"format": "siv-style"})")).outline);
+  CHECK_THROWS_AS(in_pixels(s.outline, std::nan("")), InputError);
+
+  const auto with_both = [](const std::string& k1, double v1, const std::string& k2, double v2) {
+    json both = with(k1, v1);
+    both.merge_patch(with(k2, v2));
+    return both;
+  };
+  check_names(with_both("outline.hausdorff_mm", 0.3, "outline.hausdorff_px", 2), "outline.hausdorff_mm");
+  check_names(with_both("outline.depth.sigma_mm", 0.1, "outline.depth.sigma_px", 1), "outline.depth.sigma_mm");
+  check_names(with("outline.depth.high_per_mm", 3), "outline.depth.high_per_mm");  // depth thresholds are slopes
+  check_names(with("outline.normal.high_per_mm", 3), "outline.normal.low_per_mm");  // the pair goes together
+  check_names(with("outline.normal.sigma_mm", -1), "outline.normal.sigma_mm");
 }
 
 TEST_CASE("Hatching and stippling settings read, merge and round-trip, and their errors name the key", "[style]") {
