@@ -2,7 +2,8 @@
 // folder, read as a series; anything but a volume or a typed siv::Error is a finding.
 // Input: byte 0 picks the name (odd: DICOMDIR, so the directory-record path runs; even: a.dcm), the rest is
 // the file. The seeds (fuzz/corpus/dicom) are pydicom's small test files and tools/make_dicom_series.py's
-// fixtures, each behind a selector byte.
+// fixtures, each behind a selector byte, and the inputs it found (crash_*: GDCM asserted on two, its JPEG 2000
+// codec overflowed on the third), which tests/io/dicom_malformed_test.cpp keeps refused.
 #include "fuzz_input.h"
 #include "io/dicom.h"
 

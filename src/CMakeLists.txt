@@ -20,6 +20,7 @@ add_library(siv_core STATIC
   io/metaimage.cpp
   io/slice_sequence.cpp
   io/dicom.cpp
+  io/dicom_codestream.cpp
   io/dicom_files.cpp
   io/dicom_lengths.cpp
   io/volume_io.cpp
@@ -43,6 +44,7 @@ add_library(siv_core STATIC
   gbuffer/gbuffers.cpp
   gbuffer/gradient.cpp
   gbuffer/raycast.cpp
+  gbuffer/fill_holes.cpp
   light/light_map.cpp
   light/tone_curve.cpp
   light/ambient_occlusion.cpp

@@ -13,6 +13,7 @@ add_executable(siv_tests
   io/slice_sequence_test.cpp
   io/volume_io_test.cpp
   io/dicom_test.cpp
+  io/dicom_malformed_test.cpp
   io/sample_ct_test.cpp
   phantom/phantoms_test.cpp
   segment/edit_history_test.cpp

@@ -12,10 +12,9 @@ build=$1
 seconds=${2:-30}
 shift $(($# < 2 ? $# : 2))
 readers=("$@")
-# dicom is built by CI but not run by default: GDCM (Debian builds it with assertions on) still aborts on some
-# malformed files that src/io/dicom_lengths.cpp's walk lets through (issue 22, open). Run it by hand:
-# tools/fuzz.sh build-fuzz 60 dicom
-[ ${#readers[@]} -gt 0 ] || readers=(nrrd nifti metaimage slices seg_nrrd itksnap_labels json raw nrrd_header_length cli)
+# dicom runs GDCM, which Debian builds with assertions on: src/io/dicom_lengths.cpp's walk refuses the files
+# GDCM would abort on, so an abort here is a finding like any other (issue 22).
+[ ${#readers[@]} -gt 0 ] || readers=(nrrd nifti metaimage slices seg_nrrd itksnap_labels json raw nrrd_header_length dicom cli)
 mkdir -p "$build/fuzz-artifacts"
 status=0
 for reader in "${readers[@]}"; do

@@ -255,7 +255,8 @@ def pixels(files):
                 positions.append([float(v) for v in item.PlanePositionSequence[0].ImagePositionPatient])
         elif "ImagePositionPatient" in ds:
             p = np.array([float(v) for v in ds.ImagePositionPatient])
-            offsets = [float(v) for v in getattr(ds, "GridFrameOffsetVector", [0.0] * frames)]
+            # One offset a frame (rtdose_1frame.dcm keeps the 15 offsets of the file it was cut from).
+            offsets = [float(v) for v in getattr(ds, "GridFrameOffsetVector", [0.0] * frames)][:frames]
             n = np.cross(orientation[:3], orientation[3:])
             positions = [list(p + o * n) for o in offsets]
         values = arr * slope + intercept

@@ -53,6 +53,7 @@ void Document::set_volume(Volume volume) {
   segmentation_ = std::move(seg);
   has_volume_ = true;
   volume_path_ = volume_.source_path;
+  series_.clear();
   segmentation_path_.clear();
   session_path_.clear();
   session_style_ = nullptr;
@@ -61,10 +62,13 @@ void Document::set_volume(Volume volume) {
   modified_ = false;
 }
 
-void Document::open_volume(const std::filesystem::path& path) {
-  Volume v = read_volume(path);
+void Document::open_volume(const std::filesystem::path& path, const DicomParams& dicom) {
+  VolumeReadParams params;
+  params.dicom = dicom;
+  Volume v = read_volume(path, params);
   v.source_path = std::filesystem::absolute(path);
   set_volume(std::move(v));
+  series_ = detect_volume_format(path) == VolumeFormat::Dicom ? dicom.series : "";  // sessions name it for DICOM only
 }
 
 void Document::open_segmentation(const std::filesystem::path& path) {
@@ -79,7 +83,9 @@ void Document::open_segmentation(const std::filesystem::path& path) {
 
 nlohmann::json Document::open_session(const std::filesystem::path& path) {
   const Session s = read_session(path);
-  Volume v = read_volume(s.volume);
+  VolumeReadParams params;
+  params.dicom.series = s.series;  // a DICOM folder's series travels with the session
+  Volume v = read_volume(s.volume, params);
   v.source_path = s.volume;
   Segmentation seg = make_segmentation(v);
   std::error_code ec;
@@ -91,6 +97,7 @@ nlohmann::json Document::open_session(const std::filesystem::path& path) {
   }
   if (s.camera.is_object()) (void)camera_from_json(s.camera, path, "camera");  // refuse a bad camera now
   set_volume(std::move(v));
+  series_ = s.series;
   segmentation_ = std::move(seg);
   base_ops_ = s.operations;
   segmentation_path_ = s.segmentation;
@@ -123,6 +130,7 @@ void Document::save_session(const std::filesystem::path& path, const Camera& cam
   save_segmentation(seg_path);
   Session s;
   s.volume = std::filesystem::absolute(volume_path_);
+  s.series = series_;
   s.segmentation = std::filesystem::absolute(seg_path);
   s.operations = operations();
   s.camera = camera_to_json(camera);
@@ -140,6 +148,7 @@ void Document::write_autosave(const std::filesystem::path& folder, const Camera&
   write_seg_nrrd(segmentation_, folder / "autosave.seg.nrrd", fast);
   Session s;
   s.volume = std::filesystem::absolute(volume_path_);
+  s.series = series_;
   s.segmentation = folder / "autosave.seg.nrrd";
   s.operations = operations();
   s.camera = camera_to_json(camera);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "camera/camera.h"
+#include "io/dicom.h"
 #include "segment/edit_history.h"
 #include "session/replay.h"
 #include "session/session.h"
@@ -22,10 +23,13 @@ class Document {
  public:
   // Loading. Each throws the core's errors (InputError, IoError, ResourceError) and leaves the document
   // as it was when it does.
-  void open_volume(const std::filesystem::path& path);  // empty segmentation, empty history
+  // Empty segmentation, empty history. `dicom` picks the series of a DICOM folder (empty: the folder must
+  // hold one, else the error lists them); the series goes into the sessions the document saves.
+  void open_volume(const std::filesystem::path& path, const DicomParams& dicom = {});
   void set_volume(Volume volume);                        // the same for a volume made in code
   void open_segmentation(const std::filesystem::path& path);  // .seg.nrrd or labelmap on the volume's grid
-  // Reads the session: its volume, its segmentation file if it exists (else it replays the operations).
+  // Reads the session: its volume (the session's DICOM series of a folder), its segmentation file if it
+  // exists (else it replays the operations).
   // Returns the session's camera (null JSON if none); its style is kept in session_style().
   nlohmann::json open_session(const std::filesystem::path& path);
 
@@ -54,6 +58,7 @@ class Document {
   const ValueRange& value_range() const { return range_; }
   const Segmentation& segmentation() const { return segmentation_; }
   const std::filesystem::path& volume_path() const { return volume_path_; }
+  const std::string& volume_series() const { return series_; }  // the DICOM series read; empty = none given
   const std::filesystem::path& segmentation_path() const { return segmentation_path_; }
   const std::filesystem::path& session_path() const { return session_path_; }
   const nlohmann::json& session_style() const { return session_style_; }  // the opened session's (null if none)
@@ -87,6 +92,7 @@ class Document {
   std::vector<Operation> base_ops_;  // from the opened session
   std::vector<Step> steps_, redo_steps_;
   std::filesystem::path volume_path_, segmentation_path_, session_path_;
+  std::string series_;  // the DICOM series of volume_path_ (session "series")
   nlohmann::json session_style_;
   bool modified_ = false;
   Box3 changed_;

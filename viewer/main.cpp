@@ -16,6 +16,10 @@ int main(int argc, char** argv) {
   app.add_option("VOLUME", volume, "The volume to open (default: the sample CT)");
   app.add_option("--segmentation", o.segmentation, "A segmentation of it (.seg.nrrd or labelmap)");
   app.add_option("--session", o.session, "A session file (volume, segmentation, camera) instead");
+  app.add_option("--series", o.dicom.series,
+                 "The series of a DICOM folder to open: its SeriesNumber or SeriesInstanceUID (`siv info DIR` lists them)");
+  app.add_flag("--resample-uneven", o.dicom.resample_uneven,
+               "Resample a DICOM series with uneven slice gaps to its finest gap instead of refusing it");
   app.add_option("--script", o.script, "Run this command file without user input, then exit (see --script-help)");
   app.add_option("--screenshot", o.screenshot, "Write the view as PNG after the script (or the first frame), then exit");
   app.add_option("--size", size, "Window size WxH in px (default 1280x800; 800x800 for scripted runs)");
@@ -29,6 +33,7 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  siv-viewer                                   # the sample CT\n"
       "  siv-viewer head.nrrd --segmentation head.seg.nrrd\n"
+      "  siv-viewer ct-dicom --series 2                # a DICOM folder of several series\n"
       "  siv-viewer --script run.txt --screenshot out.png");
   CLI11_PARSE(app, argc, argv);
   if (script_help) {

@@ -157,7 +157,13 @@ void ViewerApp::panel_files() {
   ImGui::PushItemWidth(-70);
   ImGui::InputText("##volume", &volume_field_);
   ImGui::SameLine();
-  if (ImGui::Button("Open##volume")) guarded(this, &ViewerApp::show_error, [&] { open_volume(volume_field_); });
+  if (ImGui::Button("Open##volume"))
+    guarded(this, &ViewerApp::show_error, [&] {
+      DicomParams dicom;
+      dicom.series = series_field_;
+      open_volume(volume_field_, dicom);
+    });
+  ImGui::InputTextWithHint("series", "DICOM series: number or UID", &series_field_);
   if (!recent_.empty() && ImGui::BeginCombo("##recent", "Recent volumes")) {
     for (const auto& r : recent_)
       if (ImGui::Selectable(r.c_str())) {

@@ -86,7 +86,7 @@ int ViewerApp::run() {
   if (!options_.script.empty()) commands = parse_script(read_text_file(options_.script), options_.script);
   const auto open_start = [&] {
     if (!options_.session.empty()) open_session(options_.session);
-    else if (!options_.volume.empty()) open_volume(options_.volume);
+    else if (!options_.volume.empty()) open_volume(options_.volume, options_.dicom);
     if (!options_.segmentation.empty()) {
       doc_.open_segmentation(options_.segmentation);
       segmentation_field_ = options_.segmentation.string();
@@ -115,10 +115,11 @@ int ViewerApp::run() {
 // -------------------------------------------------------------------------------------------------------
 // Files and edits
 
-void ViewerApp::open_volume(const std::filesystem::path& path) {
+void ViewerApp::open_volume(const std::filesystem::path& path, const DicomParams& dicom) {
   stop_worker();  // it reads the volume about to be replaced
-  doc_.open_volume(path);
+  doc_.open_volume(path, dicom);
   volume_field_ = path.string();
+  series_field_ = dicom.series;
   remember_recent(path);
   after_volume_loaded();
   report("opened " + path.string() + ": " + to_string(doc_.volume().size()) + " voxels, values " +
@@ -132,6 +133,7 @@ void ViewerApp::open_session(const std::filesystem::path& path) {
   has_style_ = false;  // the session's style (if any) is taken on entering illustration mode
   session_field_ = path.string();
   volume_field_ = doc_.volume_path().string();
+  series_field_ = doc_.volume_series();
   segmentation_field_ = doc_.segmentation_path().string();
   after_volume_loaded();
   if (cam.is_object()) {

@@ -32,6 +32,7 @@ struct ViewerOptions {
   std::filesystem::path volume;        // opened at start (empty: none)
   std::filesystem::path segmentation;  // opened after the volume
   std::filesystem::path session;       // instead of volume + segmentation
+  DicomParams dicom;                   // the series (and --resample-uneven) of a DICOM folder given as volume
   std::filesystem::path script;        // run it, then exit
   std::filesystem::path screenshot;    // after the script (or the first frame), write the view and exit
   int width = 1280, height = 800;      // window, px
@@ -66,7 +67,7 @@ class ViewerApp {
 
  private:
   // Files and edits (interactive callers catch and show the error).
-  void open_volume(const std::filesystem::path& path);
+  void open_volume(const std::filesystem::path& path, const DicomParams& dicom = {});
   void open_session(const std::filesystem::path& path);
   void after_volume_loaded();
   void apply(const std::vector<Operation>& ops);
@@ -175,6 +176,7 @@ class ViewerApp {
   std::string status_, error_;
   std::vector<std::string> recent_;
   std::string volume_field_, segmentation_field_, session_field_, new_segment_name_ = "skull";
+  std::string series_field_;  // the DICOM series the Files panel opens (empty: a folder of one series)
   bool close_requested_ = false, quit_now_ = false;
   std::vector<float> histogram_;  // log counts over the value range, 0..1, for the classification graphs
   int drag_channel_ = -1, drag_point_ = -1;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "gbuffer/fill_holes.h"
 #include "illustrate/illustration_cache.h"
 
 namespace siv {
@@ -69,7 +70,10 @@ GBuffers cast_gbuffers(const Volume& volume, const Segmentation& segmentation, c
   rp.progress = [&](double f) { report("ray casting", f); };
   rp.cancel = cancel;
   if (drawn.empty()) return make_empty_gbuffers(camera.width_px, camera.height_px);
-  return raycast(volume, segmentation, camera, rp);
+  GBuffers g = raycast(volume, segmentation, camera, rp);
+  if (style.gbuffer.fill_holes_mm > 0)
+    fill_small_holes(g, style.gbuffer.fill_holes_mm / page_from_image(style, camera.width_px, camera.height_px).xx);
+  return g;
 }
 
 Illustration illustrate(GBuffers gbuffers, const Segmentation& segmentation, const Camera& camera, const Style& style,

@@ -154,7 +154,8 @@ const Illustration& IllustrationCache::run(const Segmentation& segmentation, con
     const ShadingKey key{base(label, "shading"), *ls.shading, style.shading};
     auto& memo = shading_[label];
     count(refresh(memo, key, [&] {
-      return shading_layer(g, out.light, static_cast<std::uint8_t>(label), *ls.shading, style.shading, key.base.name);
+      return shading_layer(g, out.light, static_cast<std::uint8_t>(label), *ls.shading, style.shading, key.base.name,
+                           page_mm_per_px);
     }, raster_image), key.base.name);
     add(memo);
     report("techniques", static_cast<double>(i + 1) / static_cast<double>(drawn.size()));

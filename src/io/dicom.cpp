@@ -80,6 +80,9 @@ std::vector<ImageHeader> read_headers(const fs::path& path) {
     else if (!dicom::has_dicom_magic(file))
       skipped.push_back(file);
   }
+  std::error_code ec;
+  if (out.empty() && skipped.size() == 1 && !fs::is_directory(path, ec))
+    throw InputError(path, "preamble", "has no \"DICM\" at byte 128: not a DICOM Part 10 file");
   if (out.empty())
     throw InputError(path, "DICOM", "holds no DICOM image (no file with rows, columns and pixel data)");
   if (!skipped.empty())

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,10 +23,34 @@ namespace {
 // for a reconstruction filter wider than bilinear.
 constexpr int kPaddingRings = 3;
 
+// Distance (px) from each pixel to the nearest pixel marked cut: a two-pass chamfer transform with steps 1 and
+// sqrt 2 (within 8 % of the Euclidean distance). No cut pixel: +inf everywhere.
+Image<float> distance_to_cut(const GBuffers& g) {
+  const int w = g.width(), h = g.height();
+  const float inf = std::numeric_limits<float>::infinity(), diag = std::sqrt(2.0f);
+  Image<float> d(w, h, inf);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (g.cut(x, y) != 0) d(x, y) = 0;
+  const auto relax = [&](int x, int y, int dx, int dy, float step) {
+    if (d.contains(x + dx, y + dy)) d(x, y) = std::min(d(x, y), d(x + dx, y + dy) + step);
+  };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      relax(x, y, -1, 0, 1), relax(x, y, 0, -1, 1), relax(x, y, -1, -1, diag), relax(x, y, 1, -1, diag);
+    }
+  for (int y = h - 1; y >= 0; --y)
+    for (int x = w - 1; x >= 0; --x) {
+      relax(x, y, 1, 0, 1), relax(x, y, 0, 1, 1), relax(x, y, 1, 1, diag), relax(x, y, -1, 1, diag);
+    }
+  return d;
+}
+
 }  // namespace
 
 Image<float> shading_image(const GBuffers& g, const LightMap& light, std::uint8_t label,
-                           const ShadingLabelParams& label_params, const ShadingGlobalParams& global) {
+                           const ShadingLabelParams& label_params, const ShadingGlobalParams& global,
+                           double page_mm_per_px) {
   check_shading_params(label_params);
   check_shading_params(global);
   if (label == 0) throw Error("shading_image: label 0 means no hit and has no shading");
@@ -47,6 +72,18 @@ Image<float> shading_image(const GBuffers& g, const LightMap& light, std::uint8_
       ink(x, y) = static_cast<float>(m * std::clamp((1 - light_01 - t) / (1 - t), 0.0, 1.0));
       is_set(x, y) = 1;
     }
+
+  // Fade to paper towards the cut faces: smoothstep of the (chamfer) distance to the nearest cut pixel.
+  const double fade_px = page_mm_per_px > 0 ? global.cut_fade_mm / page_mm_per_px : 0;
+  if (fade_px > 0 && !g.cut.empty()) {
+    const Image<float> d = distance_to_cut(g);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (!is_set(x, y) || !(d(x, y) < fade_px)) continue;
+        const double u = d(x, y) / fade_px;
+        ink(x, y) *= static_cast<float>(u * u * (3 - 2 * u));
+      }
+  }
 
   // Padding: ring by ring, a pixel next to set pixels (8-neighbourhood) takes the mean of their values, so
   // the nearest inside value reaches kPaddingRings px out. Each ring reads only the rings before it.
@@ -80,10 +117,10 @@ Image<float> shading_image(const GBuffers& g, const LightMap& light, std::uint8_
 
 Layer shading_layer(const GBuffers& g, const LightMap& light, std::uint8_t label,
                     const ShadingLabelParams& label_params, const ShadingGlobalParams& global,
-                    std::string name) {
+                    std::string name, double page_mm_per_px) {
   Layer layer;
   layer.name = std::move(name);
-  Image<float> ink = shading_image(g, light, label, label_params, global);
+  Image<float> ink = shading_image(g, light, label, label_params, global, page_mm_per_px);
   const auto labels = g.label.pixels();
   if (std::find(labels.begin(), labels.end(), label) == labels.end()) return layer;
   ClipPath clip = label_region_clip(g, label);
@@ -111,6 +148,7 @@ void check_shading_params(const ShadingLabelParams& p, const std::filesystem::pa
 void check_shading_params(const ShadingGlobalParams& p, const std::filesystem::path& file,
                           const std::string& where) {
   require_in(p.shade_maximum, 0, 1, file, where + ".shade_maximum");
+  require_in(p.cut_fade_mm, 0, 50, file, where + ".cut_fade_mm");
 }
 
 }  // namespace siv

@@ -20,6 +20,9 @@ struct ShadingLabelParams {  // per interest label (the thesis's pink fields)
 };
 struct ShadingGlobalParams {  // for the whole image (the thesis's grey field)
   double shade_maximum = 1;   // the darkest ink, 0..1: ink is scaled into [0, shade_maximum]
+  // Where the volume's border cuts a segment (GBuffers::cut) the shading fades to paper over this distance,
+  // page mm (0..50; 0 = none): the scan's end is not drawn as the object's edge.
+  double cut_fade_mm = 0;
   friend bool operator==(const ShadingGlobalParams&, const ShadingGlobalParams&) = default;
 };
 
@@ -32,14 +35,16 @@ void check_shading_params(const ShadingGlobalParams& params, const std::filesyst
 // The shading image of one label, G-buffer px: ink 0..1 from the blurred light map at the label's pixels,
 // and outside them the nearest inside value carried out a few pixels (so the smooth resampling along the
 // clip edge does not pull in paper); 0 elsewhere. Throws InputError for parameters out of range, Error for
-// label 0 or a blurred light map of another size.
+// label 0 or a blurred light map of another size. `page_mm_per_px` converts cut_fade_mm (0: no fade).
 Image<float> shading_image(const GBuffers& gbuffers, const LightMap& light, std::uint8_t label,
-                           const ShadingLabelParams& label_params, const ShadingGlobalParams& global);
+                           const ShadingLabelParams& label_params, const ShadingGlobalParams& global,
+                           double page_mm_per_px = 0);
 
 // The label's shading as a layer named `name`: a float raster of the shading image placed one raster pixel
 // per G-buffer pixel (image_from_raster = identity), filter Smooth, clipped by label_region_clip.
 // A label with no pixels (or only zero-area regions) gives a layer with no raster.
 Layer shading_layer(const GBuffers& gbuffers, const LightMap& light, std::uint8_t label,
-                    const ShadingLabelParams& label_params, const ShadingGlobalParams& global, std::string name);
+                    const ShadingLabelParams& label_params, const ShadingGlobalParams& global, std::string name,
+                    double page_mm_per_px = 0);
 
 }  // namespace siv

@@ -99,8 +99,10 @@ GBufferStyle read_gbuffer(const Reader& r, const json& v) {
   r.expect_object(v, "gbuffer");
   r.only_keys(v, "gbuffer",
               {"size_px", "surface", "mask_sigma_voxels", "normal_sigma_voxels", "step_voxels", "gradient", "normals",
-               "slice_interpolation"});
+               "slice_interpolation", "fill_holes_mm"});
   GBufferStyle g;
+  r.read_number(v, "gbuffer", "fill_holes_mm", g.fill_holes_mm);
+  require_in(g.fill_holes_mm, 0, 20, r.file, "gbuffer.fill_holes_mm");
   if (const json* s = Reader::optional(v, "size_px"))
     g.size_px = static_cast<int>(r.integer(*s, "gbuffer.size_px", 16, 16384));
   if (const json* s = Reader::optional(v, "surface"))
@@ -658,8 +660,9 @@ Style parse_style(const nlohmann::json& root, const std::filesystem::path& file)
   if (const json* v = Reader::optional(root, "light")) read_light(r, *v, s);
   if (const json* v = Reader::optional(root, "shading")) {
     r.expect_object(*v, "shading");
-    r.only_keys(*v, "shading", {"shade_maximum"});
+    r.only_keys(*v, "shading", {"shade_maximum", "cut_fade_mm"});
     r.read_number(*v, "shading", "shade_maximum", s.shading.shade_maximum);
+    r.read_number(*v, "shading", "cut_fade_mm", s.shading.cut_fade_mm);
     check_shading_params(s.shading, file, "shading");
   }
   if (const json* v = Reader::optional(root, "outline")) s.outline = read_outline_global(r, *v);
@@ -689,7 +692,8 @@ nlohmann::json style_to_json(const Style& s) {
                   {"step_voxels", s.gbuffer.step_voxels},
                   {"gradient", std::string(gradient_method_name(s.gbuffer.gradient))},
                   {"normals", std::string(normal_source_name(s.gbuffer.normals))},
-                  {"slice_interpolation", s.gbuffer.shape_slices ? "shape" : "linear"}};
+                  {"slice_interpolation", s.gbuffer.shape_slices ? "shape" : "linear"},
+                  {"fill_holes_mm", s.gbuffer.fill_holes_mm}};
   j["light"] = {{"theta_deg", s.light.theta_deg},       {"phi_deg", s.light.phi_deg},
                 {"ambient", s.light.ambient},           {"diffuse", s.light.diffuse},
                 {"specular", s.light.specular},         {"specular_exponent", s.light.specular_exponent},
@@ -698,7 +702,7 @@ nlohmann::json style_to_json(const Style& s) {
                 {"fill_theta_deg", s.light.fill_theta_deg}, {"fill_phi_offset_deg", s.light.fill_phi_offset_deg},
                 {"blur_stops_at_edges", s.light.blur_stops_at_edges},
                 {"ao_strength", s.light.ao_strength},   {"ao_radius_mm", s.light_ao_radius_mm}};
-  j["shading"] = {{"shade_maximum", s.shading.shade_maximum}};
+  j["shading"] = {{"shade_maximum", s.shading.shade_maximum}, {"cut_fade_mm", s.shading.cut_fade_mm}};
   const OutlineGlobalParams& o = s.outline;
   j["outline"] = {{"silhouettes", o.silhouettes},
                   {"depth_edges", o.depth_edges},

@@ -43,6 +43,8 @@ struct GBufferStyle {
   GradientMethod gradient = GradientMethod::Regression;
   NormalSource normals = NormalSource::Mask;
   bool shape_slices = false;  // "slice_interpolation": "shape" (RaycastParams::shape_slices) or "linear"
+  double fill_holes_mm = 0;   // holes in the figure less than this across (page mm) take the surface around
+                              // them (gbuffer/fill_holes.h); 0..20, 0 = off
   friend bool operator==(const GBufferStyle&, const GBufferStyle&) = default;
 };
 

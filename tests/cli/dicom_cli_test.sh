@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End-to-end tests of DICOM input on the `siv` command line (issue 22): series listing, the multi-series
 # refusal (exit 2, nothing written), --series, convert, segment and render from a DICOM folder, sessions
-# that keep the series, and a bad series refused with no output.
+# that keep the series, a bad series refused with no output, each bad input of the issue and the malformed files
+# the fuzzer found refused (exit 2, file and tag named, nothing written).
 # Usage: dicom_cli_test.sh SIV_BINARY SAMPLE_CT SOURCE_DIR
 set -u
 siv=$1
@@ -83,6 +84,36 @@ check "render wrote the picture" exists "$tmp/head.png"
 run segment "$tmp/dicom" --segment skull --range 300,3100 --grow 64,128,53 -o "$tmp/no.seg.nrrd"
 check "segment of a two-series folder exits 2" rc_is 2
 check "segment's refusal writes nothing" missing "$tmp/no.seg.nrrd"
+
+# Each bad input of issue 22 on the command line: exit 2, the file and the tag named, nothing written.
+for case in "missing-position s1.dcm ImagePositionPatient" "malformed-position s1.dcm ImagePositionPatient" \
+  "malformed-orientation s1.dcm ImageOrientationPatient" "mixed-orientations s1.dcm ImageOrientationPatient" \
+  "mixed-sizes s2.dcm Rows" "duplicate-position s2.dcm ImagePositionPatient" "colour s1.dcm PhotometricInterpretation" \
+  "truncated s1.dcm PixelData" "tilt s1.dcm GantryDetectorTilt" "missing-spacing s1.dcm PixelSpacing"; do
+  set -- $case
+  /usr/bin/python3 "$fixture" bad "$1" "$tmp/bad-$1" || { echo "FAILED: fixture $1"; exit 1; }
+  run convert "$tmp/bad-$1" "$tmp/bad-$1.nrrd"
+  check "$1: exits 2" rc_is 2
+  check "$1: names the file" err_has "$tmp/bad-$1/$2"
+  check "$1: names the tag" err_has "$3"
+  check "$1: writes nothing" missing "$tmp/bad-$1.nrrd"
+  check "$1: prints nothing on stdout" out_empty
+done
+
+# Malformed files the fuzzer found (GDCM, built with assertions on, aborted on them): exit 2, the file and the
+# tag (with its byte offset) named, nothing written.
+for seed in crash_no_preamble crash_meta_bad_vr crash_j2k_siz; do
+  tail -c +2 "$src/fuzz/corpus/dicom/$seed" >"$tmp/$seed.dcm"
+  run convert "$tmp/$seed.dcm" "$tmp/$seed.nrrd"
+  check "$seed: exits 2" rc_is 2
+  check "$seed: the refusal names the file" err_has "$tmp/$seed.dcm"
+  check "$seed: writes nothing" missing "$tmp/$seed.nrrd"
+  check "$seed: prints nothing on stdout" out_empty
+done
+run info "$tmp/crash_meta_bad_vr.dcm"
+check "info names the tag and its byte" err_has "TransferSyntaxUID (0002,0010) at byte 234"
+run info "$tmp/crash_no_preamble.dcm"
+check "info says a file without preamble is not Part 10" err_has 'has no "DICM" at byte 128'
 
 echo "dicom cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -6,9 +6,11 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/error.h"
+#include "gbuffer/fill_holes.h"
 #include "phantom/phantoms.h"
 #include "support/test_volumes.h"
 
@@ -491,4 +493,65 @@ TEST_CASE("Shape interpolation between coarse slices removes the treads of an un
   const GBuffers a = raycast(v2, s2, cam, on), b = raycast(v2, s2, cam, off);
   for (int y = 0; y < cam.height_px; ++y)
     for (int x = 0; x < cam.width_px; ++x) REQUIRE(a.depth_mm(x, y) == b.depth_mm(x, y));
+}
+
+TEST_CASE("Small holes in the figure take the surface around them; large holes and the background stay", "[gbuffer][holes]") {
+  // A flat 40 x 40 px hit square facing the viewer, with a 3 x 3 px hole and a 12 x 12 px hole.
+  siv::GBuffers g = siv::make_empty_gbuffers(60, 60);
+  for (int y = 10; y < 50; ++y)
+    for (int x = 10; x < 50; ++x) {
+      g.depth_mm(x, y) = 100.0f + 0.1f * static_cast<float>(x);
+      g.normal(x, y) = Eigen::Vector3f(0, 0, 1);
+      g.world_mm(x, y) = Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), 0);
+      g.label(x, y) = 1;
+      g.segment(x, y) = 3;
+      g.value(x, y) = 500;
+      g.coverage(x, y) = 1;
+    }
+  const auto hole = [&](int x0, int y0, int n) {
+    for (int y = y0; y < y0 + n; ++y)
+      for (int x = x0; x < x0 + n; ++x) g.label(x, y) = 0, g.depth_mm(x, y) = std::numeric_limits<float>::infinity();
+  };
+  hole(15, 15, 3);
+  hole(30, 30, 12);
+  CHECK(siv::fill_small_holes(g, 0) == 0);
+  CHECK(siv::fill_small_holes(g, 6.0) == 1);  // the 3 px hole (4.2 px across), not the 12 px one (17 px)
+  for (int y = 15; y < 18; ++y)
+    for (int x = 15; x < 18; ++x) {
+      CHECK(g.label(x, y) == 1);
+      CHECK(g.segment(x, y) == 3);
+      CHECK(g.depth_mm(x, y) == Approx(100.0 + 0.1 * x).margin(0.11));  // the plane, inpainted from its rim
+      CHECK(g.normal(x, y).z() == Approx(1));
+      CHECK(g.coverage(x, y) == 1.0f);
+    }
+  CHECK_FALSE(g.is_hit(35, 35));  // the large hole stays
+  CHECK_FALSE(g.is_hit(5, 5));    // the background touches the border: never a hole
+  CHECK(siv::fill_small_holes(g, 30.0) == 1);  // now the large one
+  CHECK(g.is_hit(35, 35));
+  CHECK_FALSE(g.is_hit(5, 5));
+}
+
+TEST_CASE("A small island of another label inside a surface takes that surface; an island in the background stays",
+          "[gbuffer][holes]") {
+  siv::GBuffers g = siv::make_empty_gbuffers(60, 60);
+  const auto square = [&](int x0, int y0, int n, std::uint8_t label, float depth) {
+    for (int y = y0; y < y0 + n; ++y)
+      for (int x = x0; x < x0 + n; ++x) {
+        g.depth_mm(x, y) = depth;
+        g.normal(x, y) = Eigen::Vector3f(0, 0, 1);
+        g.world_mm(x, y) = Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), 0);
+        g.label(x, y) = label;
+        g.segment(x, y) = label;
+        g.value(x, y) = 500;
+        g.coverage(x, y) = 1;
+      }
+  };
+  square(10, 10, 30, 1, 100);  // the skull
+  square(20, 20, 2, 2, 130);   // the brain seen through a pinhole
+  square(50, 50, 3, 1, 100);   // a speck of skull in the background
+  CHECK(siv::fill_small_holes(g, 6.0) == 1);
+  CHECK(g.label(20, 20) == 1);
+  CHECK(g.depth_mm(21, 21) == Approx(100));
+  CHECK(g.label(51, 51) == 1);  // the speck stays: it is no hole
+  CHECK_FALSE(g.is_hit(48, 48));
 }

@@ -170,6 +170,10 @@ TEST_CASE("DICOM: single files, compressed and multi-frame, equal pydicom's pixe
       {"MR_small_implicit.dcm", "MR_small_implicit.dcm"},
       {"rtdose.dcm", "rtdose.dcm"},          // legacy multi-frame, 32-bit, GridFrameOffsetVector
       {"rtdose_rle.dcm", "rtdose.dcm"},
+      {"rtdose_expb.dcm", "rtdose_expb.dcm"},      // 32-bit samples, explicit VR big endian
+      {"MR_small_expb.dcm", "MR_small_expb.dcm"},
+      {"rtdose_1frame.dcm", "rtdose_1frame.dcm"},  // FrameIncrementPointer, no NumberOfFrames (GDCM's
+                                                   // ImageHelper asserted on it)
   };
   for (const auto& [siv_file, pydicom_file] : cases) {
     INFO(siv_file);

@@ -2,6 +2,7 @@
 // ball passes in front of another goes to the front ball only; line styles stay in their ranges; the same
 // inputs give the same strokes.
 #include "npr/outline.h"
+#include "npr/shading.h"
 
 #include <catch2/catch.hpp>
 
@@ -444,4 +445,29 @@ TEST_CASE("Cut faces: the line stops, or a light line runs along the cut, or the
   // The disc's diameter, 19.6 mm, over the spacing (1 mm of page, 10 px) times the pixels per mm of the volume.
   CHECK(hatch_lines > 10);
   CHECK(h.strokes.size() > plain.strokes.size() + 10);
+}
+
+TEST_CASE("The shading fades to paper towards a cut face and is unchanged far from it", "[outline][cut][shading]") {
+  const Scene s = cut_ball(ViewPreset::Anterior, 200);
+  ShadingGlobalParams plain, fading;
+  fading.cut_fade_mm = 2;  // 20 px at 0.1 mm per px
+  const Image<float> a = shading_image(s.g, s.light, 1, {}, plain, 0.1);
+  const Image<float> b = shading_image(s.g, s.light, 1, {}, fading, 0.1);
+  const Image<float> c = shading_image(s.g, s.light, 1, {}, fading, 0);  // no page scale: no fade
+  int on_cut = 0, far_checked = 0;
+  for (int y = 0; y < s.g.height(); ++y)
+    for (int x = 0; x < s.g.width(); ++x) {
+      if (!s.g.is_hit(x, y)) continue;
+      CHECK(b(x, y) <= a(x, y) + 1e-6f);
+      CHECK(c(x, y) == a(x, y));
+      if (s.g.cut(x, y) != 0) {
+        ++on_cut;
+        CHECK(b(x, y) == 0.0f);
+      } else if (std::abs(s.g.world_mm(x, y).z()) < 5) {  // 5 mm of the ball from the cuts: 25 px and more away
+        ++far_checked;
+        CHECK(b(x, y) == a(x, y));
+      }
+    }
+  CHECK(on_cut > 50);
+  CHECK(far_checked > 1000);
 }

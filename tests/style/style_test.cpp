@@ -196,7 +196,7 @@ TEST_CASE("A style written to JSON reads back equal", "[style]") {
          {"format", "version", "page", "background", "gbuffer", "light", "shading", "labels"})
       CHECK(j.contains(key));
     CHECK(j["page"].size() == 5);
-    CHECK(j["gbuffer"].size() == 8);
+    CHECK(j["gbuffer"].size() == 9);
     CHECK(j["light"].size() == 15);
     CHECK(j["labels"]["default"].contains("draw"));
     CHECK(j["labels"]["default"].contains("shading"));
