@@ -33,6 +33,11 @@ GreyImage render_grey(const Drawing& d, const RenderOptions& o) {
       SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, size.width, y1 - y0));
       {
         ContextPtr cr = make_context(surface.get(), "PNG");
+        // The whole surface is paper first: a page that is not a whole number of pixels wide rounds its last
+        // column up, and the page's paper rectangle covers only part of it.
+        const double paper = paper_grey(d.polarity);
+        cairo_set_source_rgb(cr.get(), paper, paper, paper);
+        cairo_paint(cr.get());
         cairo_translate(cr.get(), 0, -y0);
         cairo_scale(cr.get(), o.png_dpi / 72.0, o.png_dpi / 72.0);
         paint_drawing(cr.get(), d, o);

@@ -48,6 +48,22 @@ TEST_CASE("PNG has the page's pixel size, 8-bit grey and its DPI in pHYs", "[ren
   CHECK(siv::render::render_drawing(d, Format::Png, options_150()) == bytes);  // the same pixels, the same bytes
 }
 
+TEST_CASE("A page that is not a whole number of pixels keeps paper in its last column and row", "[render][png]") {
+  for (const siv::Polarity polarity : {siv::Polarity::BlackOnWhite, siv::Polarity::WhiteOnBlack}) {
+    siv::Drawing d;
+    d.width_mm = 10.1;  // 59.65 px at 150 dpi: 60 px, the last one 65 % page
+    d.height_mm = 7.7;  // 45.47 px: 45 px
+    d.polarity = polarity;
+    const siv::render::GreyImage g = siv::render::render_grey(d, options_150());
+    REQUIRE(g.width == 60);
+    const std::uint8_t paper = polarity == siv::Polarity::BlackOnWhite ? 255 : 0;
+    for (int y = 0; y < g.height; ++y) {
+      CHECK(g.grey[static_cast<std::size_t>(y) * 60 + 59] == paper);
+      CHECK(g.grey[static_cast<std::size_t>(y) * 60] == paper);
+    }
+  }
+}
+
 TEST_CASE("White-on-black is the exact inverse of black-on-white", "[render][png]") {
   const auto dir = siv::test::render_scratch("polarity");
   siv::render::write_drawing(siv::test::skull_phantom(siv::Polarity::BlackOnWhite), dir / "bw.png", options_150());
