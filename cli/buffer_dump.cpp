@@ -148,6 +148,13 @@ void dump_buffers(const Illustration& ill, const std::filesystem::path& dir) {
   files.emplace_back("light.png", grey_png(ill.light.raw, false));
   files.emplace_back("light_blurred.png", grey_png(ill.light.blurred, false));
   if (!ill.light.ao.pixels().empty()) files.emplace_back("ao.png", grey_png(ill.light.ao, false));
+  if (!ill.gbuffers.cut.empty()) {  // where the volume's border cuts a drawn segment: grey near it, white on its face
+    Image<float> cut(ill.gbuffers.width(), ill.gbuffers.height(), 0.0f);
+    for (int y = 0; y < cut.height(); ++y)
+      for (int x = 0; x < cut.width(); ++x)
+        cut(x, y) = ill.gbuffers.cut(x, y) == kCutFace ? 1.0f : ill.gbuffers.cut(x, y) == kCutNear ? 0.5f : 0.0f;
+    files.emplace_back("cut.png", grey_png(cut, false));
+  }
   for (const TechniqueImage& t : ill.techniques) files.emplace_back(file_name_of(t.name), grey_png(t.ink, true));
   const int w = ill.gbuffers.width(), h = ill.gbuffers.height();
   const OutlineEdges& e = ill.edges;
