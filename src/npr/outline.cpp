@@ -235,7 +235,7 @@ std::vector<Stroke> cut_hatching(const GBuffers& g, std::uint8_t label, double s
       if (g.label(x, y) == label && g.cut(x, y) == kCutFace) field(x, y) = 1.0f, any = true;
   if (!any) return out;
   const ClipPath region = level_set_region(field, 0.5);
-  const Eigen::Vector2d dir = Eigen::Vector2d(1, -1).normalized(), across(dir.y() * -1, dir.x());  // rising lines
+  const Eigen::Vector2d dir = Eigen::Vector2d(1, -1).normalized(), across(-dir.y(), dir.x());  // rising lines
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const ClipSubpath& sp : region.subpaths)
     for (const Eigen::Vector2d& p : sp.points) lo = std::min(lo, across.dot(p)), hi = std::max(hi, across.dot(p));
@@ -583,11 +583,9 @@ Layer outline_layer(const OutlineEdges& edges, const GBuffers& g, const LightMap
 
   // The cut, drawn as its style says: a light constant line along it, and the section hatched.
   if (lp.cut != CutStyle::None) {
-    const CurveSmoothingParams straight{global.smooth_mm * px_per_mm, global.smooth_tolerance_mm * px_per_mm,
-                                        global.fit.corner_angle_deg};
     for (LinePiece& run : cut_runs) {
       if (piece_length(run) < global.min_piece_mm * px_per_mm * 0.5) continue;
-      const BezierChain fit = fit_bezier_chain(smooth_curve(run.points, false, straight), false, global.fit);
+      const BezierChain fit = fit_bezier_chain(smooth_curve(run.points, false, smoothing), false, global.fit);
       if (fit.nodes.size() < 2) continue;
       Stroke s;
       s.kind = CurveKind::Bezier;
